@@ -135,7 +135,16 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     }
     if (name == "rts") filter_outputs.rts_path = path.value();
 #if TANDEM_HAVE_SMOOTHER
-    if (name == "window") smoother_outputs.window_path = path.value();
+    if (name == "window") {
+      // One sliding-window run gives both streams: the lagged estimate and the causal newest node.
+      smoother_outputs.window_path = path.value();
+      auto rt_path = outputPath(out_dir, "window_rt.csv", input_files);
+      if (!rt_path) {
+        err << "tandem run: " << rt_path.error().message << "\n";
+        return 1;
+      }
+      smoother_outputs.window_rt_path = rt_path.value();
+    }
     if (name == "window_rt") smoother_outputs.window_rt_path = path.value();
     if (name == "batch") smoother_outputs.batch_path = path.value();
 #endif

@@ -5,7 +5,10 @@ name: drive_mems
 seed: 42
 start_time_s: 100000.0          # GPS s of week of the initial state
 initial: {lat_deg: 30.5, lon_deg: 114.3, h_m: 20.0, yaw_deg: 0.0, speed_m_s: 0.0}
-imu: {rate_hz: 200, grade: automotive}
+# Misalignment off: the 21-state filter and the smoother carry biases and scale factors, not axis
+# misalignment (as the peers' models). With the preset's 0.05 deg the gyro cross-coupling tilts the
+# solution by ~0.08 deg per 90 deg turn and NEES of rts/batch rises to 28 (docs/ekf.md#what-is-not-modelled).
+imu: {rate_hz: 200, grade: automotive, gyro_misalignment_std_deg: 0, accel_misalignment_std_deg: 0}
 gnss:
   rate_hz: 1
   lever_arm_m: [1.72, 0.30, -1.49]   # antenna relative to the IMU, body FRD

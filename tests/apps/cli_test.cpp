@@ -2,6 +2,7 @@
 // clear message on stderr, non-zero exit, nothing half-written, inputs untouched.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -72,6 +73,23 @@ TEST(Cli, SimRunEvalEndToEnd) {
   ev.reference_path = (data / "truth.csv").string();
   ASSERT_EQ(evalCommand(ev, eout, eerr), 0) << eerr.str();
   EXPECT_NE(eout.str().find("horizontal RMS"), std::string::npos);
+}
+
+TEST(Cli, WindowWritesTheLaggedAndTheCausalStream) {
+  if (!estimatorAvailable("window")) GTEST_SKIP() << "a build without the smoother";
+  const fs::path dir = tempDir("window");
+  const fs::path data = simulatedCase(dir);
+  std::ostringstream out, err;
+  RunOptions run;
+  run.config_path = (data / "config.yaml").string();
+  run.estimators = {"window"};
+  run.out_dir = (dir / "out").string();
+  ASSERT_EQ(runCommand(run, out, err), 0) << err.str();
+  for (const char* f : {"window.csv", "window_rt.csv"}) {
+    const std::string text = readAll(dir / "out" / f);
+    EXPECT_EQ(text.rfind("time_s,lat_deg,", 0), 0u) << f;
+    EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 1000) << f;  // 50 s at 100 Hz
+  }
 }
 
 TEST(Cli, UnknownAndUnavailableEstimatorsAreUsageErrors) {
