@@ -2,7 +2,7 @@
 # includes CLI11), commands in commands/ (no algorithms).
 add_library(tandem_apps_lib STATIC
   commands/inputs.cpp commands/output_paths.cpp commands/run_command.cpp
-  commands/sim_command.cpp commands/eval_command.cpp
+  commands/sim_command.cpp commands/sim_calibration_command.cpp commands/eval_command.cpp
   commands/estimate_columns.cpp commands/filter_estimators.cpp
   commands/compare_estimators.cpp commands/compare_command.cpp commands/compare_outputs.cpp
   commands/compare_progress.cpp commands/outage_study_command.cpp

@@ -3,7 +3,9 @@
 #include <ostream>
 
 #include "commands/output_paths.h"
+#include "commands/sim_calibration_command.h"
 #include "tandem/core/rotation.h"
+#include "tandem/io/calib_scenario_config.h"
 #include "tandem/io/config.h"
 #include "tandem/io/gnss_reader.h"
 #include "tandem/io/imu_reader.h"
@@ -48,6 +50,12 @@ io::RunConfig runConfigFor(const sim::Scenario& scenario, const sim::SimOutput& 
 }  // namespace
 
 int simCommand(const SimOptions& options, std::ostream& out, std::ostream& err) {
+  auto kind = io::loadScenarioKind(options.scenario_path);
+  if (!kind) {
+    err << "tandem sim: " << kind.error().message << "\n";
+    return 1;
+  }
+  if (kind.value() != io::ScenarioKind::kDrive) return simCalibrationCommand(options, out, err);
   auto scenario = io::loadScenario(options.scenario_path);
   if (!scenario) {
     err << "tandem sim: " << scenario.error().message << "\n";

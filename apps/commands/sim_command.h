@@ -12,6 +12,8 @@ struct SimOptions {
 // `tandem sim`: writes imu.txt (i2Nav increments), gnss.txt (i2Nav, 13 columns
 // with velocity), truth.nav (i2Nav), truth.csv (Tandem CSV) and config.yaml (a
 // ready-to-run Tandem config with the true initial state) into out_dir.
+// A calibration scenario (kind: static | rate_table | multi_position) goes to
+// simCalibrationCommand (commands/sim_calibration_command.h).
 int simCommand(const SimOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace tandem::app

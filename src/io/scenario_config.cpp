@@ -12,18 +12,11 @@
 #include "tandem/core/units.h"
 #include "tandem/imu/imu_model.h"
 #include "tandem/sim/simulator.h"
+#include "scenario_imu.h"
 #include "yaml_fields.h"
 
 namespace tandem::io {
-namespace {
-
-namespace u = units;
-using detail::Need;
-using detail::Sign;
-using detail::YamlFields;
-
-// Where each flattened segment came from, for the whole-scenario checks.
-using SegmentLines = std::vector<long>;
+namespace detail {
 
 bool unsignedInteger(const YAML::Node& map, YamlFields& f, const std::string& section,
                      const char* key, std::uint64_t& out) {
@@ -33,13 +26,26 @@ bool unsignedInteger(const YAML::Node& map, YamlFields& f, const std::string& se
   std::uint64_t value = 0;
   if (!node.IsScalar() || node.Scalar().empty() || node.Scalar()[0] == '-' ||
       !YAML::convert<std::uint64_t>::decode(node, value)) {
-    f.fail(node, detail::qualified(section, key) + ": expected a non-negative integer, found '" +
+    f.fail(node, qualified(section, key) + ": expected a non-negative integer, found '" +
                      (node.IsScalar() ? node.Scalar() : std::string("?")) + "'");
     return false;
   }
   out = value;
   return true;
 }
+
+}  // namespace detail
+
+namespace {
+
+namespace u = units;
+using detail::Need;
+using detail::Sign;
+using detail::YamlFields;
+using detail::unsignedInteger;
+
+// Where each flattened segment came from, for the whole-scenario checks.
+using SegmentLines = std::vector<long>;
 
 void readInitial(const YAML::Node& n, YamlFields& f, sim::Scenario& s) {
   const std::string sec = "initial";
@@ -61,6 +67,7 @@ struct ImuKey {
   Eigen::Vector3d imu::ImuErrorModel::*vector = nullptr;
   double imu::ImuErrorModel::*scalar = nullptr;
   std::optional<Eigen::Vector3d> imu::ImuErrorModel::*exact = nullptr;
+  std::optional<Eigen::Matrix3d> imu::ImuErrorModel::*exact_matrix = nullptr;
 };
 
 const std::vector<ImuKey>& imuKeys() {
@@ -83,18 +90,58 @@ const std::vector<ImuKey>& imuKeys() {
       {"accel_bias_ug", u::kMicroGToMPerSec2, nullptr, nullptr, &M::accel_bias},
       {"gyro_scale_ppm", u::kPpm, nullptr, nullptr, &M::gyro_scale},
       {"accel_scale_ppm", u::kPpm, nullptr, nullptr, &M::accel_scale},
+      {"gyro_misalignment_mrad", 1e-3, nullptr, nullptr, nullptr, &M::gyro_misalignment},
+      {"accel_misalignment_mrad", 1e-3, nullptr, nullptr, nullptr, &M::accel_misalignment},
   };
   return keys;
 }
 
+// An exact misalignment: three rows of three numbers, zero diagonal.
+bool misalignmentMatrix(const YAML::Node& map, YamlFields& f, const std::string& sec,
+                        const char* key, double to_si, std::optional<Eigen::Matrix3d>& out) {
+  const YAML::Node& const_map = map;
+  const YAML::Node node = const_map[key];
+  if (!f.ok() || !node.IsDefined()) return false;
+  const std::string name = detail::qualified(sec, key);
+  Eigen::Matrix3d m;
+  bool shaped = node.IsSequence() && node.size() == 3;
+  for (std::size_t r = 0; shaped && r < 3; ++r) {
+    shaped = node[r].IsSequence() && node[r].size() == 3;
+    for (std::size_t c = 0; shaped && c < 3; ++c) {
+      shaped = YAML::convert<double>::decode(node[r][c], m(r, c)) && std::isfinite(m(r, c));
+    }
+  }
+  if (!shaped) {
+    f.fail(node, name + ": expected three rows of three numbers [[0, m_xy, m_xz], ...]");
+    return false;
+  }
+  if (m.diagonal().cwiseAbs().maxCoeff() != 0.0) {
+    f.fail(node, name + ": expected a zero diagonal (the scale factors are separate keys)");
+    return false;
+  }
+  out = m * to_si;
+  return true;
+}
+
+}  // namespace
+
+namespace detail {
+
+std::string fileStem(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  const std::size_t dot = name.find_last_of('.');
+  return dot == std::string::npos ? name : name.substr(0, dot);
+}
+
 // grade: none | consumer | automotive | tactical sets a preset; any error key
 // overrides one figure of it (or of an all-zero model with grade none).
-void readImu(const YAML::Node& n, YamlFields& f, sim::Scenario& s) {
+void readScenarioImu(const YAML::Node& n, YamlFields& f, ScenarioImu& out) {
   const std::string sec = "imu";
   std::vector<std::string> allowed = {"rate_hz", "grade"};
   for (const ImuKey& k : imuKeys()) allowed.push_back(k.name);
   if (!f.checkMap(n, sec, allowed)) return;
-  f.number(n, sec, "rate_hz", 1.0, Sign::kPositive, Need::kOptional, s.imu_rate_hz);
+  f.number(n, sec, "rate_hz", 1.0, Sign::kPositive, Need::kOptional, out.rate_hz);
   imu::ImuErrorModel model;
   bool has_errors = false;
   std::string grade = "none";
@@ -106,7 +153,7 @@ void readImu(const YAML::Node& n, YamlFields& f, sim::Scenario& s) {
           "imu.grade: expected one of none, consumer, automotive, tactical, found '" + grade + "'");
       return;
     }
-    s.imu_grade = g;
+    out.grade = g;
     model = imu::errorModelPreset(*g);
     has_errors = true;
   }
@@ -117,12 +164,27 @@ void readImu(const YAML::Node& n, YamlFields& f, sim::Scenario& s) {
           f.number(n, sec, k.name, k.to_si, Sign::kNonNegative, Need::kOptional, model.*k.scalar);
     } else if (k.vector) {
       found = f.vector3(n, sec, k.name, k.to_si, Sign::kNonNegative, true, model.*k.vector);
-    } else {
+    } else if (k.exact) {
       found = f.vector3(n, sec, k.name, k.to_si, Sign::kAny, true, model.*k.exact);
+    } else {
+      found = misalignmentMatrix(n, f, sec, k.name, k.to_si, model.*k.exact_matrix);
     }
     has_errors = has_errors || found;
   }
-  if (has_errors) s.imu_errors = model;
+  if (has_errors) out.errors = model;
+}
+
+}  // namespace detail
+
+namespace {
+
+void readImu(const YAML::Node& n, YamlFields& f, sim::Scenario& s) {
+  detail::ScenarioImu imu;
+  imu.rate_hz = s.imu_rate_hz;
+  detail::readScenarioImu(n, f, imu);
+  s.imu_rate_hz = imu.rate_hz;
+  s.imu_grade = imu.grade;
+  if (imu.errors) s.imu_errors = imu.errors;
 }
 
 void readOutages(const YAML::Node& n, YamlFields& f, sim::GnssSimOptions& g) {
@@ -239,20 +301,21 @@ void readSegments(const YAML::Node& list, YamlFields& f, const std::string& sec,
   }
 }
 
-std::string stem(const std::string& path) {
-  const std::size_t slash = path.find_last_of('/');
-  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
-  const std::size_t dot = name.find_last_of('.');
-  return dot == std::string::npos ? name : name.substr(0, dot);
-}
-
 void readScenario(const YAML::Node& root, YamlFields& f, sim::Scenario& s, SegmentLines& lines) {
-  if (!f.checkMap(
-          root, "",
-          {"name", "seed", "start_time_s", "initial", "imu", "gnss", "vibration", "segments"})) {
-    return;
+  std::vector<std::string> keys = {"name",  "seed", "start_time_s", "initial",
+                                   "imu",   "gnss", "vibration",    "segments"};
+  // `kind: drive` (the default) is accepted; other kinds are calibration scenarios.
+  if (root.IsMap() && root["kind"]) {
+    keys.insert(keys.begin(), "kind");
+    std::string kind = "drive";
+    if (f.text(root, "", "kind", Need::kOptional, kind) && kind != "drive") {
+      return f.fail(root["kind"], "kind '" + kind +
+                                      "' is a calibration scenario (io::loadCalibScenario), "
+                                      "not a drive: expected kind: drive here");
+    }
   }
-  s.name = stem(f.path());
+  if (!f.checkMap(root, "", keys)) return;
+  s.name = detail::fileStem(f.path());
   f.text(root, "", "name", Need::kOptional, s.name);
   unsignedInteger(root, f, "", "seed", s.seed);
   double start_s = 0.0;

@@ -136,6 +136,7 @@ CalibrationLog generate(std::vector<Motion> plan, const Eigen::Matrix3d& R_n_b0,
   const std::int64_t samples = cursor / dt_ns;
   out.measured.reserve(static_cast<std::size_t>(samples));
   std::size_t p = 0;
+  Vector6d bias_sum = Vector6d::Zero();
   for (std::int64_t k = 1; k <= samples; ++k) {
     const std::int64_t a_ns = (k - 1) * dt_ns, b_ns = k * dt_ns;
     imu::ImuSample exact;
@@ -155,6 +156,12 @@ CalibrationLog generate(std::vector<Motion> plan, const Eigen::Matrix3d& R_n_b0,
     measured.dtheta_b += bias.head<3>() * dt;
     measured.dv_b += bias.tail<3>() * dt;
     out.measured.push_back(measured);
+    bias_sum.head<3>() += injector.gyroBias() + bias.head<3>();
+    bias_sum.tail<3>() += injector.accelBias() + bias.tail<3>();
+  }
+  if (samples > 0) {
+    out.gyro_bias_mean = bias_sum.head<3>() / static_cast<double>(samples);
+    out.accel_bias_mean = bias_sum.tail<3>() / static_cast<double>(samples);
   }
   out.gyro_scale = injector.gyroScale();
   out.accel_scale = injector.accelScale();

@@ -6,6 +6,8 @@
 
 #include "tandem/core/assert.h"
 #include "tandem/core/chi2.h"
+#include "tandem/geodesy/earth.h"
+#include "tandem/geodesy/gravity.h"
 #include "tandem/preint/imu_residual.h"
 
 namespace tandem::smoother {
@@ -75,16 +77,60 @@ void ChainGraph::addNode(const NodeSpec& spec, const ekf::FilterState& initial,
     prev.process = std::make_unique<factors::SensorProcessFactor>(dt, options_.noise);
     prev.imu_id = problem_->AddResidualBlock(prev.imu.get(), nullptr, prev.nav.data(), n.nav.data(),
                                              prev.sensors.data());
+    prev.interval = interval;
     prev.process_id = problem_->AddResidualBlock(prev.process.get(), nullptr, prev.sensors.data(),
                                                  n.sensors.data());
   }
-  if (options_.nhc) {
-    const double dt = nodes_.size() > 1 ? secondsBetween(nodes_[nodes_.size() - 2].t, n.t) : 0.0;
-    const double count = std::max(1.0, options_.nhc_rate_hz * dt);
-    n.nhc = std::make_unique<factors::NonHolonomicFactor>(options_.nhc_std / std::sqrt(count));
-    n.nhc_id = problem_->AddResidualBlock(n.nhc.get(), nullptr, n.nav.data());
+  if (options_.nhc && nodes_.size() == 1) {
+    // The filter's first NHC epoch is one period after the start.
+    next_nhc_ = n.t.plusNanoseconds(std::llround(1e9 / options_.nhc_rate_hz));
+  } else if (options_.nhc) {
+    addNhcFactors(nodes_[nodes_.size() - 2], n, interval);
   }
   if (with_gnss) addGnssFactors(n, spec);
+}
+
+// The filter applies the NHC after the IMU sample at which its period has
+// elapsed (ekf::runFilter): the same epochs here, each with the filter's std.
+void ChainGraph::addNhcFactors(ChainNode& prev, ChainNode& n, const IntervalData* interval) {
+  const std::int64_t period_ns = std::llround(1e9 / options_.nhc_rate_hz);
+  const Eigen::Map<const preint::SensorVector> s_prev(prev.sensors.data());
+  const NavState nav_prev = factors::navFromBlock(prev.nav.data());
+  const Eigen::Vector3d g_n = geodesy::normalGravityNed(nav_prev.p_llh.x(), nav_prev.p_llh.z());
+  const Eigen::Vector3d w_ie = geodesy::earthRateNed(nav_prev.p_llh.x());
+  preint::Preintegration partial(prev.t, s_prev, options_.noise,
+                                 interval->has_previous ? &interval->previous : nullptr);
+  const std::size_t count = interval->pieces.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    const imu::ImuSample& piece = interval->pieces[k];
+    partial.integrate(piece);
+    if (!interval->output_at_end[k] || piece.t < next_nhc_) continue;
+    while (next_nhc_ <= piece.t) next_nhc_ = next_nhc_.plusNanoseconds(period_ns);
+    if (k + 1 == count) {
+      n.nhc = std::make_unique<factors::NonHolonomicFactor>(options_.nhc_std);
+      n.nhc_id = problem_->AddResidualBlock(n.nhc.get(), nullptr, n.nav.data());
+      continue;
+    }
+    NhcInstant instant;
+    instant.pieces = k + 1;
+    instant.cost =
+        std::make_unique<factors::IntervalNhcFactor>(partial, g_n, w_ie, options_.nhc_std);
+    instant.id = problem_->AddResidualBlock(instant.cost.get(), nullptr, prev.nav.data(),
+                                            prev.sensors.data());
+    prev.nhc_between.push_back(std::move(instant));
+  }
+}
+
+void ChainGraph::reintegrateNhc(ChainNode& n, const preint::SensorVector& sensors) {
+  if (n.nhc_between.empty() || n.interval == nullptr) return;
+  const IntervalData& interval = *n.interval;
+  preint::Preintegration partial(n.t, sensors, options_.noise,
+                                 interval.has_previous ? &interval.previous : nullptr);
+  std::size_t done = 0;
+  for (NhcInstant& instant : n.nhc_between) {
+    while (done < instant.pieces) partial.integrate(interval.pieces[done++]);
+    instant.cost->setIncrements(partial);
+  }
 }
 
 void ChainGraph::addGnssFactors(ChainNode& n, const NodeSpec& spec) {
@@ -158,6 +204,7 @@ std::size_t ChainGraph::reintegrateWhereNeeded() {
     const Eigen::Map<const preint::SensorVector> s(n.sensors.data());
     if (n.imu->preintegration().needsReintegration(s, options_.reintegration)) {
       n.imu->reintegrate(s);
+      reintegrateNhc(n, s);
       ++count;
     }
   }

@@ -75,9 +75,10 @@ void accumulate(const ceres::CostFunction& cost, const ceres::LossFunction* loss
       const std::size_t nbk = blocks[b].node;
       if (na == nbk) {
         info.diagonal[na].block(oa, ob, J[a].cols(), J[b].cols()).noalias() +=
-            J[a].transpose() * J[b];
+            J[a].transpose().lazyProduct(J[b]);
       } else if (nbk == na + 1) {
-        info.upper[na].block(oa, ob, J[a].cols(), J[b].cols()).noalias() += J[a].transpose() * J[b];
+        info.upper[na].block(oa, ob, J[a].cols(), J[b].cols()).noalias() +=
+            J[a].transpose().lazyProduct(J[b]);
       }  // (na = nb + 1 is the transpose of the upper block)
     }
   }
@@ -115,6 +116,10 @@ ChainInformation ChainGraph::linearize() const {
                  nav_manifold_, info);
     const auto gnssLoss = [&](const GnssFactorState& g) { return lossOf(g); };
     if (n.nhc) accumulate(*n.nhc, nullptr, {{k, n.nav.data(), true}}, nav_manifold_, info);
+    for (const NhcInstant& c : n.nhc_between) {
+      accumulate(*c.cost, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}},
+                 nav_manifold_, info);
+    }
     if (n.gnss_position.active) {
       accumulate(*n.gnss_position.cost, gnssLoss(n.gnss_position), {{k, n.nav.data(), true}},
                  nav_manifold_, info);
@@ -148,6 +153,10 @@ void ChainGraph::marginalizeOldest() {
                nav_manifold_, info);
   const auto gnssLoss = [&](const GnssFactorState& g) { return lossOf(g); };
   if (n0.nhc) accumulate(*n0.nhc, nullptr, {{0, n0.nav.data(), true}}, nav_manifold_, info);
+  for (const NhcInstant& c : n0.nhc_between) {
+    accumulate(*c.cost, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}},
+               nav_manifold_, info);
+  }
   if (n0.gnss_position.active) {
     accumulate(*n0.gnss_position.cost, gnssLoss(n0.gnss_position), {{0, n0.nav.data(), true}},
                nav_manifold_, info);
@@ -198,14 +207,17 @@ std::vector<NodeMatrix> chainCovariances(const ChainInformation& info, bool* ok)
 }
 
 // One elimination step: D - B^T A^-1 B for a symmetric positive-definite A,
-// through the Cholesky factor of A (W = L^-1 B, D - W^T W).
+// through the Cholesky factor of A (W = L^-1 B, D - W^T W). Products of these
+// fixed 21 x 21 blocks are written as lazy (coefficient-wise) products: Eigen's
+// blocked GEMM path costs more than the arithmetic at this size.
 NodeMatrix schurStep(const NodeMatrix& D, const NodeMatrix& A, const NodeMatrix& B, bool* ok) {
   const Eigen::LLT<NodeMatrix> llt(0.5 * (A + A.transpose()));
   if (llt.info() != Eigen::Success) return D - B.transpose() * inverseOf(A, ok) * B;
-  const NodeMatrix W = llt.matrixL().solve(B);
+  NodeMatrix W = B;
+  llt.matrixL().solveInPlace(W);
   NodeMatrix S = D;
-  S.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose(), -1.0);
-  return S.selfadjointView<Eigen::Lower>();
+  S.noalias() -= W.transpose().lazyProduct(W);
+  return 0.5 * (S + S.transpose());
 }
 
 NodeMatrix lastNodeCovariance(const ChainInformation& info, bool* ok) {

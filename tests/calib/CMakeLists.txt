@@ -17,3 +17,18 @@ tandem_test(calib_command_tests
           ${CMAKE_SOURCE_DIR}/apps/commands/output_paths.cpp
   DEPS tandem::calib tandem::sim tandem::io)
 target_include_directories(calib_command_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps)
+
+# `tandem sim` -> `tandem calib` through the executable (the command lines as printed).
+tandem_test(calib_sim_tests SOURCES sim_calib_test.cpp DEPS yaml-cpp)
+tandem_test(calib_sim_slow_tests SOURCES sim_calib_slow_test.cpp DEPS yaml-cpp LABELS slow)
+foreach(t calib_sim_tests calib_sim_slow_tests)
+  add_dependencies(${t} tandem)
+  target_compile_definitions(${t} PRIVATE TANDEM_EXECUTABLE="$<TARGET_FILE:tandem>")
+endforeach()
+
+# Issue 6: the calibrated noise model in a run config gives a consistent filter
+# (Monte Carlo NEES); the run path of `tandem run` from tandem_apps_lib.
+tandem_test(calib_nees_slow_tests SOURCES calibrated_noise_nees_test.cpp
+  DEPS tandem_apps_lib yaml-cpp LABELS slow)
+add_dependencies(calib_nees_slow_tests tandem)
+target_compile_definitions(calib_nees_slow_tests PRIVATE TANDEM_EXECUTABLE="$<TARGET_FILE:tandem>")

@@ -117,5 +117,35 @@ TEST(CalibrationLogs, SameSeedSameLogOtherSeedOtherLog) {
   EXPECT_NE(a.measured[10].dtheta_b, c.measured[10].dtheta_b);
 }
 
+// The recorded mean bias: the given turn-on bias (to rounding) without in-run terms;
+// with them, the mean of the measured-minus-exact increments (noise-free
+// otherwise) over the log.
+TEST(CalibrationLogs, MeanBiasIsTheInjectedBiasAveragedOverTheLog) {
+  StaticLogOptions o;
+  o.duration_s = 20.0;
+  o.common.errors.model.gyro_bias = Eigen::Vector3d(1e-4, -2e-4, 3e-4);
+  o.common.errors.model.accel_bias = Eigen::Vector3d(0.01, -0.02, 0.03);
+  const CalibrationLog constant = staticLog(o);
+  EXPECT_LT((constant.gyro_bias_mean - *o.common.errors.model.gyro_bias).norm(), 1e-15);  // sums
+  EXPECT_LT((constant.accel_bias_mean - *o.common.errors.model.accel_bias).norm(), 1e-13);
+  o.common.errors.model.gyro_gm_std.setConstant(1e-4);
+  o.common.errors.model.gm_corr_time = 5.0;
+  o.common.errors.flicker.accel.setConstant(1e-3);
+  const CalibrationLog drifting = staticLog(o);
+  StaticLogOptions exact_options = o;
+  exact_options.common.errors = CalibrationErrors{};
+  const CalibrationLog exact = staticLog(exact_options);
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero(), accel = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < exact.measured.size(); ++k) {
+    const imu::ImuSample& m = drifting.measured[k];
+    gyro += (m.dtheta_b - exact.measured[k].dtheta_b) / m.dt;
+    accel += (m.dv_b - exact.measured[k].dv_b) / m.dt;
+  }
+  const double n = static_cast<double>(exact.measured.size());
+  EXPECT_LT((gyro / n - drifting.gyro_bias_mean).norm(), 1e-12);
+  EXPECT_LT((accel / n - drifting.accel_bias_mean).norm(), 1e-10);
+  EXPECT_GT((drifting.gyro_bias_mean - *o.common.errors.model.gyro_bias).norm(), 1e-6);
+}
+
 }  // namespace
 }  // namespace tandem::sim

@@ -16,6 +16,7 @@
 #include "tandem/factors/nhc_factor.h"
 #include "tandem/factors/sensor_process_factor.h"
 #include "tandem/geodesy/earth.h"
+#include "tandem/geodesy/gravity.h"
 #include "tandem/imu/imu_model.h"
 
 namespace tandem::factors {
@@ -159,6 +160,39 @@ TEST(NonHolonomicFactor, GradientCheckerAndZeroForForwardMotion) {
   double e[2];
   f.Evaluate(params, e, nullptr);
   EXPECT_LT(std::abs(e[0]) + std::abs(e[1]), 1e-6);
+}
+
+TEST(IntervalNhcFactor, GradientCheckerAndEqualToTheNodeConstraintAtTheTruth) {
+  const sim::SimOutput& sim = agileDrive();
+  const imu::ImuNoise noise = imu::noisePreset(imu::ImuGrade::kAutomotive);
+  // In a banked turn (1700 -> 1900, 1 s) and on the climb into it (600 -> 800).
+  for (const auto& [a, b] : {std::pair<std::size_t, std::size_t>{1700, 1900}, {600, 800}}) {
+    const Eigen::Vector3d lat_h = sim.truth[a].p_llh;
+    const Eigen::Vector3d g_n = geodesy::normalGravityNed(lat_h.x(), lat_h.z());
+    const Eigen::Vector3d w_ie = geodesy::earthRateNed(lat_h.x());
+    // Exact increments about zero sensor errors: at the truth the constraint at
+    // the instant equals the node constraint evaluated on the truth there.
+    const preint::Preintegration exact = testing::preintegrate(
+        sim.imu_true, sim.truth, a, b, preint::SensorVector::Zero(), noise);
+    const IntervalNhcFactor f(exact, g_n, w_ie, 0.1);
+    Node i = nodeFrom(sim.truth[a], preint::SensorVector::Zero());
+    Node j = nodeFrom(sim.truth[b], preint::SensorVector::Zero());
+    const double* pi[2] = {i.nav, i.s.data()};
+    const double* pj[1] = {j.nav};
+    Eigen::Vector2d e_interval, e_node;
+    f.Evaluate(pi, e_interval.data(), nullptr);
+    NonHolonomicFactor(0.1).Evaluate(pj, e_node.data(), nullptr);
+    // The mechanization's own error (~2e-4 m/s in this turn), over 0.1 m/s.
+    std::printf("IntervalNhcFactor %zu -> %zu: |e - e_node| = %.2e (in 0.1 m/s)\n", a, b,
+                (e_interval - e_node).norm());
+    EXPECT_LT((e_interval - e_node).norm(), 3e-3) << a << " -> " << b;
+    // Away from the truth and from the linearization point.
+    const preint::Preintegration pre =
+        testing::preintegrate(sim.imu_true, sim.truth, a, b, someSensors(), noise);
+    const IntervalNhcFactor g(pre, g_n, w_ie, 0.1);
+    Node x = nodeFrom(perturbed(sim.truth[a], 0.7), someSensors() * 1.7);
+    checkGradients(g, {&kNav, nullptr}, {x.nav, x.s.data()}, 1e-6, "IntervalNhcFactor");
+  }
 }
 
 TEST(LinearPrior, GradientCheckerAndInformationRoundTrip) {

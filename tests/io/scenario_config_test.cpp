@@ -183,6 +183,8 @@ TEST(ScenarioConfig, CommittedScenariosLoad) {
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".yaml") continue;
+    // calib_*.yaml are calibration scenarios (calib_scenario_config_test.cpp).
+    if (entry.path().stem().string().rfind("calib_", 0) == 0) continue;
     ++files;
     const Result<sim::Scenario> r = loadScenario(entry.path().string());
     ASSERT_TRUE(r.ok()) << r.error().message;

@@ -1,9 +1,8 @@
 #pragma once
 // Shared by the preintegration and factor tests: a short noise-free drive with a
 // fast banked turn (about 1 rad of heading in one second), and helpers that
-// preintegrate its exact increments between two truth epochs.
-#include <gtest/gtest.h>
-
+// preintegrate its exact increments between two truth epochs. No GoogleTest
+// here: the benchmarks (bench/smoother) use it without the test framework.
 #include "tandem/core/units.h"
 #include "tandem/preint/imu_residual.h"
 #include "tandem/preint/preintegration.h"

@@ -1,8 +1,7 @@
 #pragma once
 // Shared by the smoother tests: the filter's simulated drives (tests/ekf/sim_drives.h),
-// the filter + RTS run on them, and the outage metric.
-#include <gtest/gtest.h>
-
+// the filter + RTS run on them, and the outage metric. No GoogleTest here: the
+// benchmarks (bench/smoother) use it without the test framework.
 #include <map>
 #include <vector>
 

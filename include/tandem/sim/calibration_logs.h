@@ -76,6 +76,10 @@ struct CalibrationLog {
   Eigen::Vector3d accel_scale = Eigen::Vector3d::Zero();
   Eigen::Matrix3d gyro_misalignment = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d accel_misalignment = Eigen::Matrix3d::Zero();
+  // Mean over all samples of the total injected bias (turn-on + Gauss-Markov +
+  // random walk + flicker): what a calibration over the whole log estimates.
+  Eigen::Vector3d gyro_bias_mean = Eigen::Vector3d::Zero();   // [rad/s]
+  Eigen::Vector3d accel_bias_mean = Eigen::Vector3d::Zero();  // [m/s^2]
 };
 
 // R_n_b with body axis `axis` pointing up (up = true) or down and the next

@@ -48,6 +48,14 @@ struct GnssFactorState {
   bool reweighted = false;
 };
 
+// The non-holonomic constraint at an instant inside the interval after a node
+// (the filter's NHC epochs between the nodes), on that node's blocks.
+struct NhcInstant {
+  std::size_t pieces = 0;  // the instant is the end of the interval's first `pieces` pieces
+  std::unique_ptr<factors::IntervalNhcFactor> cost;
+  ceres::ResidualBlockId id = nullptr;
+};
+
 struct ChainNode {
   Timestamp t;
   int schedule_index = -1;
@@ -55,13 +63,16 @@ struct ChainNode {
   std::array<double, factors::kSensorDim> sensors{};
   GnssFactorState gnss_position;
   GnssFactorState gnss_velocity;
-  std::unique_ptr<factors::NonHolonomicFactor> nhc;  // options.nhc
+  // options.nhc, at the filter's NHC epochs (every 1/nhc_rate_hz at IMU epochs):
+  std::unique_ptr<factors::NonHolonomicFactor> nhc;  // an epoch at this node
   ceres::ResidualBlockId nhc_id = nullptr;
+  std::vector<NhcInstant> nhc_between;  // epochs inside the interval to the next node
   std::unique_ptr<factors::LinearPrior> prior;  // on this node
   ceres::ResidualBlockId prior_id = nullptr;
   // The link to the next node.
   std::unique_ptr<factors::ImuFactor> imu;
   std::unique_ptr<factors::SensorProcessFactor> process;
+  const IntervalData* interval = nullptr;  // its IMU data (outlives the graph)
   ceres::ResidualBlockId imu_id = nullptr;
   ceres::ResidualBlockId process_id = nullptr;
 
@@ -130,6 +141,9 @@ class ChainGraph {
 
  private:
   void addGnssFactors(ChainNode& n, const NodeSpec& spec);
+  // The NHC epochs in (prev.t, n.t]: node factor at n.t, interval factors before.
+  void addNhcFactors(ChainNode& prev, ChainNode& n, const IntervalData* interval);
+  void reintegrateNhc(ChainNode& n, const preint::SensorVector& sensors);
   void createGnssFactors(ChainNode& n, const NodeSpec& spec);
   void activate(GnssFactorState& g, double* nav, double* sensors);
   void deactivate(GnssFactorState& g);
@@ -144,6 +158,7 @@ class ChainGraph {
   std::unique_ptr<ceres::LossFunction> loss_;
   factors::NavStateManifold nav_manifold_;
   std::deque<ChainNode> nodes_;
+  Timestamp next_nhc_;  // the filter's next NHC epoch
   double gate_position_ = 0.0;
   double gate_velocity_ = 0.0;
 };
