@@ -44,11 +44,7 @@ Result<FilterSetup> initialFilterState(const io::RunConfig& config, const io::Ek
     start.state.sensors.gyro_bias += aligned.value().gyro_bias;
     start.how = aligned.value().method;
   }
-  const imu::ImuNoise& n = config.imu.noise;
-  ekf::StateVector var;
-  var << ini.pos_std_n.cwiseAbs2(), ini.vel_std_n.cwiseAbs2(), ini.rpy_std.cwiseAbs2(), n.gyro_bias_std.cwiseAbs2(),
-      n.accel_bias_std.cwiseAbs2(), n.gyro_scale_std.cwiseAbs2(), n.accel_scale_std.cwiseAbs2();
-  start.P = var.asDiagonal();
+  start.P = ekf::initialCovariance(ini.pos_std_n, ini.vel_std_n, ini.rpy_std, config.imu.noise);
   return start;
 }
 

@@ -26,11 +26,8 @@ const sim::SimOutput& drive() {
 }
 
 ekf::StateMatrix initialP(const imu::ImuNoise& n) {
-  ekf::StateVector var;
-  var << Eigen::Vector3d::Constant(0.01), Eigen::Vector3d::Constant(0.01), Eigen::Vector3d::Constant(1e-4),
-      n.gyro_bias_std.cwiseAbs2(), n.accel_bias_std.cwiseAbs2(), n.gyro_scale_std.cwiseAbs2(),
-      n.accel_scale_std.cwiseAbs2();
-  return var.asDiagonal();
+  return ekf::initialCovariance(Eigen::Vector3d::Constant(0.1), Eigen::Vector3d::Constant(0.1),
+                                Eigen::Vector3d::Constant(0.01), n);
 }
 
 void BM_FilterInMemory(benchmark::State& state) {

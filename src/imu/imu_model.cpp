@@ -42,7 +42,8 @@ GradeFigures figures(ImuGrade grade) {
   }
 }
 
-constexpr double kEstimatorCorrTime = 3600.0;  // [s]
+constexpr double kEstimatorCorrTime = 36000.0;  // [s]: 10 h
+constexpr double kScaleDriftFraction = 0.1;
 
 }  // namespace
 
@@ -88,16 +89,33 @@ ImuNoise noiseFromErrorModel(const ImuErrorModel& m) {
   ImuNoise n;
   n.arw = m.arw;
   n.vrw = m.vrw;
-  // The estimator sees turn-on bias and instability as one Gauss-Markov state.
-  n.gyro_bias_std = (m.gyro_turn_on_std.array().square() + m.gyro_gm_std.array().square()).sqrt();
-  n.accel_bias_std =
-      (m.accel_turn_on_std.array().square() + m.accel_gm_std.array().square()).sqrt();
-  n.gyro_scale_std = m.gyro_scale_std;
-  n.accel_scale_std = m.accel_scale_std;
-  // A long correlation time: the lumped state is dominated by the constant
-  // turn-on bias, which a short-tau Gauss-Markov would pull towards zero.
   n.corr_time = std::max(m.gm_corr_time, kEstimatorCorrTime);
+  // One state per bias: constant turn-on part + Gauss-Markov instability + random walk. The prior is
+  // the sum of the first two; the drift is a Gauss-Markov process of correlation time tau whose
+  // driving density matches the truth's short-term drift, 2 s_gm^2 / tau_gm + q_rw (Groves 2013,
+  // eq. 14.83); its stationary std sqrt(q tau / 2) overstates the long-term wander (conservative).
+  const auto drift_std = [&](const Eigen::Vector3d& gm_std, const Eigen::Vector3d& rw) {
+    const Eigen::Array3d q = 2.0 * gm_std.array().square() / m.gm_corr_time + rw.array().square();
+    return Eigen::Vector3d((q * n.corr_time / 2.0).sqrt());
+  };
+  n.gyro_bias_std = drift_std(m.gyro_gm_std, m.gyro_rrw);
+  n.accel_bias_std = drift_std(m.accel_gm_std, m.accel_rrw);
+  n.gyro_bias_initial_std = (m.gyro_turn_on_std.array().square() + m.gyro_gm_std.array().square()).sqrt();
+  n.accel_bias_initial_std = (m.accel_turn_on_std.array().square() + m.accel_gm_std.array().square()).sqrt();
+  // Scale factors are constants in the error model: prior std as given, and a drift of a tenth of it
+  // per sqrt(tau) (a random constant up to a small floor, so that both estimators keep a finite weight).
+  n.gyro_scale_initial_std = m.gyro_scale_std;
+  n.accel_scale_initial_std = m.accel_scale_std;
+  n.gyro_scale_std = kScaleDriftFraction * m.gyro_scale_std;
+  n.accel_scale_std = kScaleDriftFraction * m.accel_scale_std;
   return n;
+}
+
+Eigen::Matrix<double, 12, 1> initialSensorStd(const ImuNoise& n) {
+  Eigen::Matrix<double, 12, 1> s;
+  s << n.gyro_bias_initial_std.value_or(n.gyro_bias_std), n.accel_bias_initial_std.value_or(n.accel_bias_std),
+      n.gyro_scale_initial_std.value_or(n.gyro_scale_std), n.accel_scale_initial_std.value_or(n.accel_scale_std);
+  return s;
 }
 
 }  // namespace tandem::imu

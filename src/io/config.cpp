@@ -22,7 +22,9 @@ const std::vector<std::string> kImuKeys = {"file", "format", "rate_hz", "mountin
                                            "time_offset_s", "noise"};
 const std::vector<std::string> kNoiseKeys = {
     "arw_deg_sqrt_h",      "vrw_m_s_sqrt_h",     "gyro_bias_std_deg_h", "accel_bias_std_mgal",
-    "gyro_scale_std_ppm", "accel_scale_std_ppm", "corr_time_h"};
+    "gyro_scale_std_ppm", "accel_scale_std_ppm", "corr_time_h",
+    "gyro_bias_initial_std_deg_h", "accel_bias_initial_std_mgal", "gyro_scale_initial_std_ppm",
+    "accel_scale_initial_std_ppm"};
 const std::vector<std::string> kGnssKeys = {"file", "format", "lever_arm_m", "use_velocity"};
 const std::vector<std::string> kInitialKeys = {
     "time_s",      "lat_deg",    "lon_deg",         "h_m",           "vel_ned_m_s",
@@ -44,6 +46,13 @@ void parseNoise(const YAML::Node& node, YamlFields& f, imu::ImuNoise& noise) {
   f.vector3(node, s, "accel_scale_std_ppm", u::kPpm, kNonNeg, true, noise.accel_scale_std);
   f.number(node, s, "corr_time_h", u::kSecondsPerHour, Sign::kPositive, Need::kOptional,
            noise.corr_time);
+  const auto initial_std = [&](const char* key, double si_per_unit, std::optional<Eigen::Vector3d>& out) {
+    f.vector3(node, s, key, si_per_unit, kNonNeg, true, out);
+  };
+  initial_std("gyro_bias_initial_std_deg_h", u::kDegPerHourToRadPerSec, noise.gyro_bias_initial_std);
+  initial_std("accel_bias_initial_std_mgal", u::kMilliGalToMPerSec2, noise.accel_bias_initial_std);
+  initial_std("gyro_scale_initial_std_ppm", u::kPpm, noise.gyro_scale_initial_std);
+  initial_std("accel_scale_initial_std_ppm", u::kPpm, noise.accel_scale_initial_std);
 }
 
 void parseImu(const YAML::Node& node, YamlFields& f, RunConfig& config) {

@@ -58,6 +58,13 @@ void emitImu(YAML::Emitter& out, const ImuConfig& imu) {
   emitVector(out, "gyro_scale_std_ppm", n.gyro_scale_std, u::kPpm, true);
   emitVector(out, "accel_scale_std_ppm", n.accel_scale_std, u::kPpm, true);
   emitNumber(out, "corr_time_h", n.corr_time, u::kSecondsPerHour);
+  const auto initial_std = [&](const char* key, const std::optional<Eigen::Vector3d>& v, double si_per_unit) {
+    if (v) emitVector(out, key, *v, si_per_unit, true);
+  };
+  initial_std("gyro_bias_initial_std_deg_h", n.gyro_bias_initial_std, u::kDegPerHourToRadPerSec);
+  initial_std("accel_bias_initial_std_mgal", n.accel_bias_initial_std, u::kMilliGalToMPerSec2);
+  initial_std("gyro_scale_initial_std_ppm", n.gyro_scale_initial_std, u::kPpm);
+  initial_std("accel_scale_initial_std_ppm", n.accel_scale_initial_std, u::kPpm);
   out << YAML::EndMap << YAML::EndMap;
 }
 

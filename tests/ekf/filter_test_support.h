@@ -36,11 +36,8 @@ struct RunResult {
 };
 
 inline StateMatrix initialP(const imu::ImuNoise& n) {
-  StateVector var;
-  var << Eigen::Vector3d(0.1, 0.1, 0.2).cwiseAbs2(), Eigen::Vector3d::Constant(0.05 * 0.05),
-      Eigen::Vector3d(0.2, 0.2, 1.0).cwiseAbs2() * units::kDegToRad * units::kDegToRad, n.gyro_bias_std.cwiseAbs2(),
-      n.accel_bias_std.cwiseAbs2(), n.gyro_scale_std.cwiseAbs2(), n.accel_scale_std.cwiseAbs2();
-  return var.asDiagonal();
+  return initialCovariance(Eigen::Vector3d(0.1, 0.1, 0.2), Eigen::Vector3d::Constant(0.05),
+                           Eigen::Vector3d(0.2, 0.2, 1.0) * units::kDegToRad, n);
 }
 
 inline EkfOptions driveOptions(imu::ImuGrade grade, EkfOptions::Mode mode, bool use_velocity,

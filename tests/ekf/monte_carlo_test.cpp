@@ -5,6 +5,8 @@
 // their two-sided 95 % chi-square bounds (Bar-Shalom et al. 2001, Sect. 5.4.2).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <Eigen/Cholesky>
 #include <random>
 
@@ -30,7 +32,12 @@ struct Consistency : FilterObserver {
         attitudeMinus(truth.q_n_b, est.nav.q_n_b);
     const Eigen::Matrix<double, kNavDim, kNavDim> P = ekf.covariance().topLeftCorner<kNavDim, kNavDim>();
     nees.push_back(e.dot(P.ldlt().solve(e)));
+    for (int b = 0; b < 3; ++b) {
+      const Eigen::Vector3d eb = e.segment<3>(3 * b);
+      blocks[b].push_back(eb.dot(P.block<3, 3>(3 * b, 3 * b).ldlt().solve(eb)));
+    }
   }
+  std::vector<double> blocks[3];
   void onGnss(const Ekf& /*ekf*/, const GnssEpoch& /*g*/, const UpdateResult& r) override { nis.push_back(r.nis); }
 
   std::vector<double> nees, nis;
@@ -51,8 +58,9 @@ double fractionInside(const std::vector<double>& mean, double dof_per_run) {
 TEST(MonteCarlo, NeesAndNisInsideChiSquareBounds) {
   const imu::ImuGrade grade = imu::ImuGrade::kAutomotive;
   std::vector<double> nees_sum, nis_sum;
+  std::vector<double> block_sum[3];
   for (int run = 0; run < kRuns; ++run) {
-    sim::Scenario s = testing::drive600(grade, 1000 + run);
+    sim::Scenario s = testing::drive600(grade, (std::getenv("TANDEM_MC_SEED") ? std::atoi(std::getenv("TANDEM_MC_SEED")) : 1000) + run);
     const imu::ImuNoise n = imu::noisePreset(grade);
     imu::ImuErrorModel m = *s.imu_errors;
     m.gyro_turn_on_std.setZero();
@@ -68,6 +76,9 @@ TEST(MonteCarlo, NeesAndNisInsideChiSquareBounds) {
     const sim::SimOutput& o = sim.value();
     EkfOptions opt = driveOptions(grade, EkfOptions::Mode::kFeedback, true, Eigen::Vector3d(1.72, 0.30, -1.49));
     opt.gate_probability = 0.0;  // consistency of the raw filter, no gating
+    // The simulated sensor errors start from the Gauss-Markov's stationary distribution.
+    opt.noise.gyro_bias_initial_std.reset();
+    opt.noise.accel_bias_initial_std.reset();
     // Start from the truth perturbed by a draw from the initial covariance.
     const StateMatrix P0 = initialP(opt.noise);
     std::mt19937_64 rng(77 + run);
@@ -87,6 +98,9 @@ TEST(MonteCarlo, NeesAndNisInsideChiSquareBounds) {
     ASSERT_EQ(c.nees.size(), nees_sum.size());
     for (std::size_t i = 0; i < c.nees.size(); ++i) nees_sum[i] += c.nees[i];
     for (std::size_t i = 0; i < c.nis.size(); ++i) nis_sum[i] += c.nis[i];
+    if (block_sum[0].empty()) for (auto& b : block_sum) b.assign(c.nees.size(), 0.0);
+    for (int b = 0; b < 3; ++b)
+      for (std::size_t i = 0; i < c.nees.size(); ++i) block_sum[b][i] += c.blocks[b][i] / kRuns;
   }
   std::vector<double> nees_mean, nis_mean;
   for (double v : nees_sum) nees_mean.push_back(v / kRuns);
@@ -101,6 +115,9 @@ TEST(MonteCarlo, NeesAndNisInsideChiSquareBounds) {
               kRuns, nees_avg, 100 * nees_inside, nees_mean.size(), chi2Quantile(0.025, 9.0 * kRuns) / kRuns,
               chi2Quantile(0.975, 9.0 * kRuns) / kRuns, nis_avg, 100 * nis_inside, nis_mean.size(),
               chi2Quantile(0.025, 6.0 * kRuns) / kRuns, chi2Quantile(0.975, 6.0 * kRuns) / kRuns);
+  if (std::getenv("TANDEM_MC_PROFILE")) {
+    for (std::size_t i = 0; i < nees_mean.size(); ++i) std::printf("%zu %.2f %.2f %.2f %.2f\n", i, nees_mean[i], block_sum[0][i], block_sum[1][i], block_sum[2][i]);
+  }
   EXPECT_GT(nees_inside, 0.90);
   EXPECT_GT(nis_inside, 0.90);
 }

@@ -96,13 +96,14 @@ TEST(Gyrocompass, OnlyGradesThatSeeEarthRate) {
   const double lat = degToRad(45.0);
   const imu::ImuNoise tactical = imu::noisePreset(imu::ImuGrade::kTactical);
   const imu::ImuNoise automotive = imu::noisePreset(imu::ImuGrade::kAutomotive);
-  // LN-200 class lumped bias (turn-on and instability) against 10.6 deg/h of horizontal Earth rate at 45 deg.
-  const double yaw_std_tactical = gyrocompassYawStd(tactical.gyro_bias_std.x(), tactical.arw.x(), 300.0, lat);
-  EXPECT_NEAR(radToDeg(yaw_std_tactical), radToDeg(std::hypot(tactical.gyro_bias_std.x(),
+  // LN-200 class bias at turn-on (turn-on and instability) against 10.6 deg/h of horizontal Earth rate at 45 deg.
+  const double tactical_bias = imu::initialSensorStd(tactical)[0];
+  const double yaw_std_tactical = gyrocompassYawStd(tactical_bias, tactical.arw.x(), 300.0, lat);
+  EXPECT_NEAR(radToDeg(yaw_std_tactical), radToDeg(std::hypot(tactical_bias,
                                                                tactical.arw.x() / std::sqrt(300.0)) /
                                                     (geodesy::kEarthRate * std::cos(lat))),
               1e-9);
-  EXPECT_FALSE(canGyrocompass(automotive.gyro_bias_std.x(), automotive.arw.x(), 300.0, lat));
+  EXPECT_FALSE(canGyrocompass(imu::initialSensorStd(automotive)[0], automotive.arw.x(), 300.0, lat));
   EXPECT_TRUE(canGyrocompass(0.1 * units::kDegPerHourToRadPerSec, tactical.arw.x(), 300.0, lat));
   EXPECT_FALSE(canGyrocompass(0.1 * units::kDegPerHourToRadPerSec, tactical.arw.x(), 300.0, degToRad(89.9)));
 }

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "tandem/core/nav_state.h"
+#include "tandem/imu/imu_model.h"
 #include "tandem/imu/sensor_errors.h"
 
 namespace tandem::ekf {
@@ -32,6 +33,15 @@ using StateMatrix = Eigen::Matrix<double, kStateDim, kStateDim>;
 // IMU sensor errors and their compensation: the shared model of imu/sensor_errors.h.
 using imu::SensorErrors;
 using imu::compensate;
+
+// The diagonal prior P0 of the filter (and of the smoother's first node): the initial state's std
+// (NED position, velocity, attitude error phi) and the sensors' prior std (imu::initialSensorStd).
+inline StateMatrix initialCovariance(const Eigen::Vector3d& pos_std_n, const Eigen::Vector3d& vel_std_n,
+                                     const Eigen::Vector3d& att_std, const imu::ImuNoise& noise) {
+  StateVector var;
+  var << pos_std_n.cwiseAbs2(), vel_std_n.cwiseAbs2(), att_std.cwiseAbs2(), imu::initialSensorStd(noise).cwiseAbs2();
+  return var.asDiagonal();
+}
 
 // The full nominal state the filter carries.
 struct FilterState {

@@ -22,7 +22,17 @@ struct ImuNoise {
   Eigen::Vector3d gyro_scale_std = Eigen::Vector3d::Constant(1e-3);  // [-]
   Eigen::Vector3d accel_scale_std = Eigen::Vector3d::Constant(1e-3);  // [-]
   double corr_time = 3600.0;  // Gauss-Markov correlation time of biases and scale factors [s]
+  // The std at the start (the prior P0) where it differs from the Gauss-Markov std: a turn-on bias
+  // known to within this at power-up that then drifts by far less than it (unset: the std above).
+  std::optional<Eigen::Vector3d> gyro_bias_initial_std;   // [rad/s]
+  std::optional<Eigen::Vector3d> accel_bias_initial_std;  // [m/s^2]
+  std::optional<Eigen::Vector3d> gyro_scale_initial_std;  // [-]
+  std::optional<Eigen::Vector3d> accel_scale_initial_std;  // [-]
 };
+
+// The prior std of the sensor errors [b_g, b_a, s_g, s_a]: the initial std where given, else the
+// Gauss-Markov std.
+Eigen::Matrix<double, 12, 1> initialSensorStd(const ImuNoise& noise);
 
 struct ImuErrorModel {
   // White noise on the rates (densities).
@@ -61,9 +71,11 @@ const char* gradeName(ImuGrade grade);
 // Grade presets. consumer: ADXL202E-era MEMS; automotive: ADIS16465 class;
 // tactical: LN-200 class. Figures and sources in docs/imu-grades.md.
 ImuErrorModel errorModelPreset(ImuGrade grade);
-// The estimator noise model that matches an error model: white noise as is,
-// turn-on bias and instability lumped into one Gauss-Markov state with a long
-// correlation time (max(gm_corr_time, 1 h): the constant turn-on part dominates).
+// The estimator noise model that matches an error model (docs/ekf.md#sensor-error-model): white
+// noise as is; the bias's prior std from the turn-on bias and the instability together, its in-run
+// drift as one Gauss-Markov state with a long correlation time tau = max(gm_corr_time, 10 h) whose
+// driving density equals the instability's plus the random walk's (2 s_gm^2 / tau_gm + q_rw);
+// scale factors (constants in the error model): prior std as given, Gauss-Markov std a tenth of it.
 ImuNoise noiseFromErrorModel(const ImuErrorModel& model);
 // noiseFromErrorModel(errorModelPreset(grade)).
 ImuNoise noisePreset(ImuGrade grade);
