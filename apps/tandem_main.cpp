@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--outage-at", run.outages_at, "Withhold GNSS in T0:T1 (input time scale; repeatable)");
 
   tandem::app::SimOptions sim;
-  CLI::App* sim_cmd = app.add_subcommand("sim", "Simulate a drive: truth, IMU increments, GNSS");
+  CLI::App* sim_cmd = app.add_subcommand("sim", "Simulate a drive (truth, IMU increments, GNSS) or a calibration log (static, rate_table, multi_position) from a scenario file");
   sim_cmd->add_option("scenario", sim.scenario_path, "Scenario (YAML)")->required()->check(CLI::ExistingFile);
   sim_cmd->add_option("--out,-o", sim.out_dir, "Output directory")->capture_default_str();
 
