@@ -10,7 +10,12 @@
 namespace tandem::ekf {
 
 Ekf::Ekf(const FilterState& initial, const StateMatrix& P0, const EkfOptions& options)
-    : options_(options), mech_(initial.nav), nominal_(initial), P_(P0), detector_(options.static_detector) {
+    : options_(options),
+      mech_(initial.nav),
+      nominal_(initial),
+      prior_sensors_(initial.sensors),
+      P_(P0),
+      detector_(options.static_detector) {
   transition_ = discreteTransition(initial.nav, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0,
                                    options.noise);
   const bool gated = options.gate_probability > 0.0 && options.gate_probability < 1.0;
@@ -35,12 +40,14 @@ void Ekf::propagate(const imu::ImuSample& raw) {
   if (options_.mode == EkfOptions::Mode::kFeedforward) {
     dx_ = propagateError(transition_, dx_);
   } else {
-    // Feedback: the nominal sensor errors follow the Gauss-Markov mean, e^(-dt/tau).
+    // Feedback: the nominal sensor errors follow the Gauss-Markov mean, which relaxes towards the prior
+    // mean (the initial sensor errors, e.g. a calibration) with e^(-dt/tau): s = s0 + e^(-dt/tau) (s - s0).
     const double decay = transition_.lambda[0];
-    nominal_.sensors.gyro_bias *= decay;
-    nominal_.sensors.accel_bias *= decay;
-    nominal_.sensors.gyro_scale *= decay;
-    nominal_.sensors.accel_scale *= decay;
+    const auto relax = [decay](Eigen::Vector3d& s, const Eigen::Vector3d& s0) { s = s0 + decay * (s - s0); };
+    relax(nominal_.sensors.gyro_bias, prior_sensors_.gyro_bias);
+    relax(nominal_.sensors.accel_bias, prior_sensors_.accel_bias);
+    relax(nominal_.sensors.gyro_scale, prior_sensors_.gyro_scale);
+    relax(nominal_.sensors.accel_scale, prior_sensors_.accel_scale);
   }
 }
 

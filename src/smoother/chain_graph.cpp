@@ -60,6 +60,8 @@ void ChainGraph::addNode(const NodeSpec& spec, const ekf::FilterState& initial,
   ChainNode& n = nodes_.back();
   n.t = spec.t;
   n.setState(initial);
+  // The sensor process's mean is the prior (the first node's initial sensors), as the filter's.
+  if (nodes_.size() == 1) process_mean_ = Eigen::Map<const preint::SensorVector>(n.sensors.data());
   problem_->AddParameterBlock(n.nav.data(), kNavAmbient, &nav_manifold_);
   problem_->AddParameterBlock(n.sensors.data(), kSensorDim);
   if (nodes_.size() > 1) {
@@ -74,7 +76,7 @@ void ChainGraph::addNode(const NodeSpec& spec, const ekf::FilterState& initial,
         preint::midpointGravity(initial.nav.p_llh, factors::navFromBlock(prev.nav.data()).p_llh);
     const double dt = pre.duration();
     prev.imu = std::make_unique<factors::ImuFactor>(std::move(pre), g);
-    prev.process = std::make_unique<factors::SensorProcessFactor>(dt, options_.noise);
+    prev.process = std::make_unique<factors::SensorProcessFactor>(dt, options_.noise, process_mean_);
     prev.imu_id = problem_->AddResidualBlock(prev.imu.get(), nullptr, prev.nav.data(), n.nav.data(),
                                              prev.sensors.data());
     prev.interval = interval;

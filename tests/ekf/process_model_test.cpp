@@ -128,3 +128,30 @@ TEST(ProcessModel, GaussMarkovDiscretizationIsExact) {
 
 }  // namespace
 }  // namespace tandem::ekf
+
+namespace tandem::ekf {
+namespace {
+
+// The nominal sensor errors follow the Gauss-Markov mean, which is the prior (initial) value: a
+// calibrated bias given as the initial state is kept, not pulled towards zero with e^{-t/tau}.
+TEST(ProcessModel, NominalSensorErrorsRelaxTowardsThePriorMean) {
+  FilterState start;
+  start.nav.p_llh = Eigen::Vector3d(units::degToRad(45.0), units::degToRad(7.0), 100.0);
+  start.sensors.gyro_bias = Eigen::Vector3d(40.0, -20.0, 10.0) * units::kDegPerHourToRadPerSec;
+  start.sensors.accel_scale = Eigen::Vector3d::Constant(1e-3);
+  EkfOptions o;
+  o.noise.corr_time = 600.0;
+  Ekf filter(start, StateMatrix::Identity() * 1e-6, o);
+  imu::ImuSample s;
+  s.dt = 0.01;
+  for (int k = 1; k <= 60000; ++k) {  // 600 s = one tau, nothing observed
+    s.t = start.nav.t.plusNanoseconds(10'000'000LL * k);
+    filter.propagate(s);
+  }
+  const FilterState est = filter.estimate();
+  EXPECT_LT((est.sensors.gyro_bias - start.sensors.gyro_bias).norm(), 1e-15);
+  EXPECT_LT((est.sensors.accel_scale - start.sensors.accel_scale).norm(), 1e-15);
+}
+
+}  // namespace
+}  // namespace tandem::ekf

@@ -135,6 +135,23 @@ TEST(SensorProcessFactor, GradientCheckerAndTheFiltersDiscreteModel) {
               1e-9 * q);  // the filter rounds 1 - d^2
 }
 
+TEST(SensorProcessFactor, RelaxesTowardsThePriorMeanNotZero) {
+  imu::ImuNoise noise = imu::noisePreset(imu::ImuGrade::kAutomotive);
+  noise.corr_time = 600.0;  // a short tau makes the difference large
+  const preint::SensorVector mean = someSensors();
+  const SensorProcessFactor factor(60.0, noise, mean);
+  const double* at_mean[2] = {mean.data(), mean.data()};
+  preint::SensorVector e;
+  ASSERT_TRUE(factor.Evaluate(at_mean, e.data(), nullptr));
+  EXPECT_LT(e.cwiseAbs().maxCoeff(), 1e-9);  // a constant at the prior mean costs nothing
+  // The same states with a zero-mean process: residual (1 - e^{-T/tau}) mean / std, far from zero.
+  const SensorProcessFactor zero_mean(60.0, noise);
+  ASSERT_TRUE(zero_mean.Evaluate(at_mean, e.data(), nullptr));
+  EXPECT_GT(e.cwiseAbs().maxCoeff(), 1.0);
+  preint::SensorVector s_i = mean * 1.1, s_j = mean * 0.95;
+  checkGradients(factor, {nullptr, nullptr}, {s_i.data(), s_j.data()}, 1e-7, "SensorProcessFactor with mean");
+}
+
 TEST(GnssFactors, GradientChecker) {
   const sim::SimOutput& sim = agileDrive();
   const Eigen::Vector3d lever(1.72, 0.30, -1.49);

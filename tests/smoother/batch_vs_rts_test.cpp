@@ -15,22 +15,31 @@
 namespace tandem::smoother {
 namespace {
 
-TEST(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
+// Prior sensor errors: zero, or a calibration-like non-zero prior mean with a short correlation time
+// (the Gauss-Markov mean of both estimators is the prior, so they must still agree).
+class BatchVsRts : public ::testing::TestWithParam<bool> {};
+
+TEST_P(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
   sim::Scenario scenario = testing::drive600(imu::ImuGrade::kTactical, 11);
   scenario.imu_errors.reset();  // exact increments
   auto simr = sim::simulate(scenario);
   ASSERT_TRUE(simr.ok());
   const sim::SimOutput& sim = simr.value();
   SmootherOptions so = testing::smootherOptionsFor(imu::ImuGrade::kTactical, true);
+  ekf::FilterState start = testing::driveStart(sim);
+  if (GetParam()) {
+    start.sensors.gyro_bias = Eigen::Vector3d(2.0, -1.5, 1.0) * units::kDegPerHourToRadPerSec;
+    start.sensors.accel_bias = Eigen::Vector3d(0.3, -0.2, 0.4) * 1e-3 * 9.81;
+    so.noise.corr_time = 300.0;
+  }
   // The same data for both: no outlier decisions (with them the batch drops one
   // GNSS velocity epoch at chi2 = 23.8 > 21.1 that the filter's wider gate keeps,
   // and the two differ by up to 0.16 sigma around it).
   so.chi2_probability = 0.0;
   so.loss = RobustLoss::kNone;
   testing::Trajectory ekf_out, rts_out;
-  testing::runFilterAndRts(sim, so, &ekf_out, &rts_out);
-  const BatchResult batch = runBatch(sim.imu_measured, sim.gnss, testing::driveStart(sim),
-                                     testing::initialCovariance(so.noise), so);
+  testing::runFilterAndRts(sim, so, &ekf_out, &rts_out, start);
+  const BatchResult batch = runBatch(sim.imu_measured, sim.gnss, start, testing::initialCovariance(so.noise), so);
   ASSERT_TRUE(batch.stats.converged);
   std::map<std::int64_t, std::size_t> rts_at;
   for (std::size_t k = 0; k < rts_out.nav.size(); ++k) rts_at[rts_out.nav[k].t.ns()] = k;
@@ -70,6 +79,9 @@ TEST(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
   EXPECT_GT(ratio_lo, 0.98);
   EXPECT_LT(ratio_hi, 1.02);
 }
+
+INSTANTIATE_TEST_SUITE_P(Prior, BatchVsRts, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "NonZeroMean" : "Zero"; });
 
 }  // namespace
 }  // namespace tandem::smoother

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "../ekf/sim_drives.h"
+#include <optional>
+
 #include "tandem/ekf/filter_run.h"
 #include "tandem/ekf/rts.h"
 #include "tandem/eval/trajectory_error.h"
@@ -40,12 +42,13 @@ struct Trajectory {
 
 // The filter (feedback) and its RTS pass, outputs at every IMU epoch.
 inline void runFilterAndRts(const sim::SimOutput& sim, const smoother::SmootherOptions& so,
-                            Trajectory* ekf_out, Trajectory* rts_out) {
+                            Trajectory* ekf_out, Trajectory* rts_out,
+                            const std::optional<ekf::FilterState>& start = std::nullopt) {
   ekf::EkfOptions o;
   o.noise = so.noise;
   o.p_b_a_b = so.p_b_a_b;
   o.use_velocity = so.use_velocity;
-  ekf::Ekf filter(driveStart(sim), initialCovariance(so.noise), o);
+  ekf::Ekf filter(start ? *start : driveStart(sim), initialCovariance(so.noise), o);
   ekf::RtsRecorder recorder(filter, o.noise, true);
   struct Collect : ekf::FilterObserver {
     Trajectory* out;

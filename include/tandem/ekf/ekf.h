@@ -111,6 +111,7 @@ class Ekf {
   EkfOptions options_;
   ins::Strapdown mech_;
   FilterState nominal_;
+  SensorErrors prior_sensors_;  // the Gauss-Markov mean of the sensor errors: the initial ones
   StateVector dx_ = StateVector::Zero();
   StateVector last_correction_ = StateVector::Zero();
   StateMatrix P_;

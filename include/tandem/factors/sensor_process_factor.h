@@ -2,8 +2,9 @@
 // The sensor errors' first-order Gauss-Markov process between nodes i and j,
 // the filter's process model (ekf/process_model.h) integrated exactly over the
 // interval T:
-//   s_j = e^{-T/tau} s_i + w,   w ~ N(0, diag(sigma^2) (1 - e^{-2T/tau}))
-//   e   = Q^{-1/2} (s_j - e^{-T/tau} s_i)
+//   s_j - m = e^{-T/tau} (s_i - m) + w,   w ~ N(0, diag(sigma^2) (1 - e^{-2T/tau}))
+//   e       = Q^{-1/2} (s_j - e^{-T/tau} s_i - (1 - e^{-T/tau}) m)
+// with m the process mean: the prior (initial) sensor errors, as the filter's (ekf.cpp).
 // with sigma the stationary std of each component (imu::ImuNoise) and tau its
 // correlation time. The filter's per-step product of Phi and sum of Q over the
 // same interval give exactly this mean and variance.
@@ -23,7 +24,8 @@ class SensorProcessFactor final
  public:
   static constexpr double kMinStd = 1e-9;
 
-  SensorProcessFactor(double dt, const imu::ImuNoise& noise);
+  SensorProcessFactor(double dt, const imu::ImuNoise& noise,
+                      const preint::SensorVector& mean = preint::SensorVector::Zero());
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
@@ -33,6 +35,7 @@ class SensorProcessFactor final
  private:
   double decay_;
   preint::SensorVector weights_;  // 1 / std of the driving noise over the interval
+  preint::SensorVector offset_;   // (1 - decay) * mean
 };
 
 }  // namespace tandem::factors

@@ -159,6 +159,7 @@ class ChainGraph {
   factors::NavStateManifold nav_manifold_;
   std::deque<ChainNode> nodes_;
   Timestamp next_nhc_;  // the filter's next NHC epoch
+  preint::SensorVector process_mean_ = preint::SensorVector::Zero();  // Gauss-Markov mean of the sensors
   double gate_position_ = 0.0;
   double gate_velocity_ = 0.0;
 };
