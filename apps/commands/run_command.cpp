@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <ostream>
 
 #include "commands/filter_estimators.h"
@@ -59,6 +60,22 @@ Status applyOutages(const RunOptions& options, RunInputs& inputs, std::ostream& 
   const std::vector<GnssEpoch> withheld = withholdGnss(outages.value(), inputs);
   out << "outages: " << outages.value().size() << " intervals, " << withheld.size() << " of " << total
       << " GNSS epochs withheld\n";
+  return Ok{};
+}
+
+// The estimate of `csv` as an i2Nav .nav file beside it (week, seconds of week, lat, lon, h, NED velocity,
+// roll, pitch, yaw), written completely or not at all.
+Status writeNavCopy(const std::string& csv, int gps_week, const std::vector<std::string>& inputs, std::ostream& out) {
+  auto trajectory = io::readTandemCsv(csv);
+  if (!trajectory) return trajectory.error();
+  const std::filesystem::path p(csv);
+  auto path = outputPath(p.parent_path().string(), p.stem().string() + ".nav", inputs);
+  if (!path) return path.error();
+  auto writer = io::TrajectoryWriter::open(path.value(), io::TrajectoryWriter::Format::kI2navNav, {}, gps_week);
+  if (!writer) return writer.error();
+  for (const io::TrajectoryRow& row : trajectory.value().rows) writer.value().write(row.state);
+  if (Status st = writer.value().commit(); !st) return st;
+  out << "wrote " << path.value() << "\n";
   return Ok{};
 }
 
@@ -180,6 +197,23 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     }
   }
 #endif
+  if (options.nav) {
+    std::vector<std::string> written = {filter_outputs.ekf_path, filter_outputs.rts_path};
+#if TANDEM_HAVE_SMOOTHER
+    written.insert(written.end(), {so.window_path, so.window_rt_path, so.batch_path});
+#endif
+    if (std::find(estimators.begin(), estimators.end(), "ins") != estimators.end()) {
+      written.push_back((std::filesystem::path(out_dir) / "ins.csv").string());
+    }
+    for (const std::string& csv : written) {
+      if (csv.empty()) continue;
+      Status st = writeNavCopy(csv, options.gps_week, input_files, out);
+      if (!st) {
+        err << "tandem run: " << st.error().message << "\n";
+        return 1;
+      }
+    }
+  }
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out << "done in " << elapsed << " s\n";
   return 0;

@@ -11,6 +11,8 @@ struct RunOptions {
   std::string out_dir;                         // "" = config's output_dir, else "out"
   std::string periodic_outages;                // "START:LENGTH:PERIOD" or ""
   std::vector<std::string> outages_at;         // "T0:T1" each
+  bool nav = false;                            // also write <estimator>.nav (i2Nav format)
+  int gps_week = 0;                            // the .nav files' week column
 };
 
 // `tandem run`: writes <out>/<estimator>.csv for each estimator. Returns the

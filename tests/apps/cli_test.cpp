@@ -10,6 +10,7 @@
 #include "commands/eval_command.h"
 #include "commands/run_command.h"
 #include "commands/sim_command.h"
+#include "tandem/io/trajectory_io.h"
 
 namespace tandem::app {
 namespace {
@@ -89,6 +90,31 @@ TEST(Cli, WindowWritesTheLaggedAndTheCausalStream) {
     const std::string text = readAll(dir / "out" / f);
     EXPECT_EQ(text.rfind("time_s,lat_deg,", 0), 0u) << f;
     EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 1000) << f;  // 50 s at 100 Hz
+  }
+}
+
+TEST(Cli, NavWritesTheEstimatesAsI2navFilesToo) {
+  const fs::path dir = tempDir("nav");
+  const fs::path data = simulatedCase(dir);
+  std::ostringstream out, err;
+  RunOptions run;
+  run.config_path = (data / "config.yaml").string();
+  run.estimators = {"ins", "ekf"};
+  run.out_dir = (dir / "out").string();
+  run.nav = true;
+  run.gps_week = 2100;
+  ASSERT_EQ(runCommand(run, out, err), 0) << err.str();
+  for (const char* name : {"ins", "ekf"}) {
+    auto csv = io::readTandemCsv((dir / "out" / (std::string(name) + ".csv")).string());
+    auto nav = io::readI2navNav((dir / "out" / (std::string(name) + ".nav")).string());
+    ASSERT_TRUE(csv.ok() && nav.ok()) << name;
+    ASSERT_EQ(nav.value().rows.size(), csv.value().rows.size()) << name;
+    EXPECT_EQ(nav.value().gps_week, 2100);
+    const NavState& a = csv.value().rows.back().state;
+    const NavState& b = nav.value().rows.back().state;
+    EXPECT_EQ(a.t.ns(), b.t.ns());
+    EXPECT_NEAR(a.p_llh.x(), b.p_llh.x(), 1e-9);  // .nav keeps 9 decimals of a degree
+    EXPECT_NEAR((a.v_eb_n - b.v_eb_n).norm(), 0.0, 1e-5);
   }
 }
 
