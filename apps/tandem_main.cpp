@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
                       "Withhold GNSS: outages of LENGTH s every PERIOD s from START s after the first epoch "
                       "(START:LENGTH:PERIOD)");
   run_cmd->add_option("--outage-at", run.outages_at, "Withhold GNSS in T0:T1 (input time scale; repeatable)");
+  run_cmd->add_flag("--nav", run.nav, "Also write each estimate as an i2Nav .nav file (KF-GINS' output format)");
+  run_cmd->add_option("--gps-week", run.gps_week, "GPS week written in the .nav files' first column (default 0)")
+      ->check(CLI::NonNegativeNumber);
 
   tandem::app::SimOptions sim;
   CLI::App* sim_cmd = app.add_subcommand("sim", "Simulate a drive (truth, IMU increments, GNSS) or a calibration log (static, rate_table, multi_position) from a scenario file");
@@ -133,6 +136,8 @@ int main(int argc, char** argv) {
   calib_mp_cmd->add_option("--lat-deg", calib_mp.lat_deg, "Latitude [deg] (gravity, Earth rate)");
   calib_mp_cmd->add_option("--h-m", calib_mp.h_m, "Ellipsoidal height [m]")->capture_default_str();
   calib_mp_cmd->add_option("--settle-s", calib_mp.settle_s, "Dropped at the start of each timed position [s]")->capture_default_str();
+  calib_mp_cmd->add_option("--allan", calib_mp.allan_yaml,
+      "allan.yaml of the same unit: adds imu.noise bias prior stds (calibration + in-run change)");
 
   CLI11_PARSE(app, argc, argv);
   compare.plots = !compare_no_plots;

@@ -275,8 +275,14 @@ int calibMultiPositionCommand(const CalibMultiPositionOptions& o, std::ostream& 
   if (!result) return fail(o.input.file + ": " + result.error().message);
   auto path = outputPath(o.input.out_dir, "multi_position.yaml", {o.input.file});
   if (!path) return fail(path.error().message);
+  std::optional<io::InRunInstability> in_run;
+  if (!o.allan_yaml.empty()) {
+    auto read = io::readAllanInstability(o.allan_yaml);
+    if (!read) return fail("--allan: " + read.error().message);
+    in_run = read.value();
+  }
   const io::CalibSource source = sourceOf(o.input, loaded.value(), options.lat, options.h);
-  if (Status s = io::writeMultiPositionReport(path.value(), source, result.value()); !s) {
+  if (Status s = io::writeMultiPositionReport(path.value(), source, result.value(), in_run); !s) {
     return fail(s.error().message);
   }
   const calib::MultiPositionResult& r = result.value();

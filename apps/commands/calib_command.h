@@ -37,6 +37,7 @@ struct CalibMultiPositionOptions {
   std::optional<double> lat_deg;
   double h_m = 0.0;
   double settle_s = 2.0;
+  std::string allan_yaml;  // optional: the unit's allan.yaml (in-run instability)
 };
 
 int calibAllanCommand(const CalibAllanOptions& options, std::ostream& out, std::ostream& err);

@@ -270,18 +270,24 @@ double refinedAmplitude(const LogCurve& c, const TermFit& fit, double p, Others 
   return sw > 0.0 ? std::exp(swr / sw) : fallback;
 }
 
-// The estimator's bias std of one channel (see ImuAllanFit), and its
-// correlation time when the curve gives one.
-double biasStd(const AxisAllanFit& f, std::vector<double>& corr_times) {
-  if (f.bias_instability.status == FitStatus::kFit) {
-    corr_times.push_back(f.tau_min);
-    return f.bias_instability.value;
-  }
+// One channel's drift reading (see DriftReading): instability std and correlation time, random
+// walk; `corr_times` collects the correlation times the curve shows (floor or valid Gauss-Markov).
+void readDrift(const AxisAllanFit& f, int axis, DriftReading& out, std::vector<double>& corr_times) {
+  const bool walk = f.random_walk.status == FitStatus::kFit;
+  out.rrw[axis] = walk ? f.random_walk.value : 0.0;
   if (f.gauss_markov.valid) {
+    out.instability[axis] = f.gauss_markov.sigma;
+    out.gm_std[axis] = f.gauss_markov.sigma;
+    out.gm_corr_time[axis] = f.gauss_markov.corr_time;
     corr_times.push_back(f.gauss_markov.corr_time);
-    return f.gauss_markov.sigma;
+    return;
   }
-  return f.bias_instability.value;
+  // B with the lowest point's tau, unless the curve ends in a fitted random walk: then the floor
+  // before it is (mostly) where white noise and walk cross, and the walk alone is the drift.
+  out.instability[axis] = f.bias_instability.value;
+  out.gm_std[axis] = walk ? 0.0 : f.bias_instability.value;
+  out.gm_corr_time[axis] = f.tau_min;
+  if (f.bias_instability.status == FitStatus::kFit) corr_times.push_back(f.tau_min);
 }
 
 // Second pass: white noise and random walk re-read over their regions with
@@ -363,22 +369,29 @@ ImuAllanFit fitAllan(const AllanCurves& curves, const AllanFitOptions& options) 
     out.accel[axis] = fitAllanAxis(tau, accel, err, options);
     out.noise.arw[axis] = out.gyro[axis].white.value;
     out.noise.vrw[axis] = out.accel[axis].white.value;
-    out.noise.gyro_bias_std[axis] = biasStd(out.gyro[axis], corr_times);
-    out.noise.accel_bias_std[axis] = biasStd(out.accel[axis], corr_times);
+    readDrift(out.gyro[axis], axis, out.gyro_drift, corr_times);
+    readDrift(out.accel[axis], axis, out.accel_drift, corr_times);
   }
   out.corr_time_from_data = static_cast<int>(corr_times.size()) >= options.min_corr_time_channels;
-  out.noise.corr_time = out.corr_time_from_data ? median(corr_times) : options.default_corr_time;
+  const double drift_tau = out.corr_time_from_data ? median(corr_times) : options.default_corr_time;
+  out.noise.corr_time = imu::driftCorrTime(drift_tau);
+  out.noise.gyro_bias_std = imu::driftNoise(out.gyro_drift.gm_std, out.gyro_drift.gm_corr_time,
+                                            out.gyro_drift.rrw, out.noise.corr_time);
+  out.noise.accel_bias_std = imu::driftNoise(out.accel_drift.gm_std, out.accel_drift.gm_corr_time,
+                                             out.accel_drift.rrw, out.noise.corr_time);
   out.notes.push_back(
-      out.corr_time_from_data
-          ? "corr_time: median of the flat minimum's tau or the Gauss-Markov T over " +
-                std::to_string(corr_times.size()) + " of 6 channels"
-          : "corr_time: " + std::to_string(corr_times.size()) +
-                " of 6 channels show their flat minimum in this log (" +
-                std::to_string(options.min_corr_time_channels) + " needed); the default " +
-                fmt(options.default_corr_time / 3600.0) + " h is written");
+      (out.corr_time_from_data
+           ? "drift correlation time: median of the Gauss-Markov T or the flat minimum's tau over " +
+                 std::to_string(corr_times.size()) + " of 6 channels, " + fmt(drift_tau) + " s"
+           : "drift correlation time: " + std::to_string(corr_times.size()) +
+                 " of 6 channels show a floor or a Gauss-Markov in this log (" +
+                 std::to_string(options.min_corr_time_channels) + " needed): the default " +
+                 fmt(options.default_corr_time / 3600.0) + " h") +
+      "; corr_time_h is max(that, 10 h), the matched model of docs/ekf.md#sensor-error-model");
   out.notes.push_back(
-      "bias std = the in-run bias instability B; a constant turn-on bias does not show in an Allan "
-      "curve: take it from a multi-position or rate-table test");
+      "bias std = the drift (instability + random walk) as a Gauss-Markov of the long corr_time with "
+      "the same short-term driving density; a constant turn-on bias does not show in an Allan "
+      "curve: its prior (imu.noise.*_initial_std_*) comes from a multi-position or rate-table test");
   return out;
 }
 

@@ -43,7 +43,6 @@ GradeFigures figures(ImuGrade grade) {
 }
 
 constexpr double kEstimatorCorrTime = 36000.0;  // [s]: 10 h
-constexpr double kScaleDriftFraction = 0.1;
 
 }  // namespace
 
@@ -89,17 +88,14 @@ ImuNoise noiseFromErrorModel(const ImuErrorModel& m) {
   ImuNoise n;
   n.arw = m.arw;
   n.vrw = m.vrw;
-  n.corr_time = std::max(m.gm_corr_time, kEstimatorCorrTime);
+  n.corr_time = driftCorrTime(m.gm_corr_time);
   // One state per bias: constant turn-on part + Gauss-Markov instability + random walk. The prior is
   // the sum of the first two; the drift is a Gauss-Markov process of correlation time tau whose
-  // driving density matches the truth's short-term drift, 2 s_gm^2 / tau_gm + q_rw (Groves 2013,
-  // eq. 14.83); its stationary std sqrt(q tau / 2) overstates the long-term wander (conservative).
-  const auto drift_std = [&](const Eigen::Vector3d& gm_std, const Eigen::Vector3d& rw) {
-    const Eigen::Array3d q = 2.0 * gm_std.array().square() / m.gm_corr_time + rw.array().square();
-    return Eigen::Vector3d((q * n.corr_time / 2.0).sqrt());
-  };
-  n.gyro_bias_std = drift_std(m.gyro_gm_std, m.gyro_rrw);
-  n.accel_bias_std = drift_std(m.accel_gm_std, m.accel_rrw);
+  // driving density matches the truth's short-term drift (driftNoise); its stationary std
+  // sqrt(q tau / 2) overstates the long-term wander (conservative).
+  const Eigen::Vector3d gm_tau = Eigen::Vector3d::Constant(m.gm_corr_time);
+  n.gyro_bias_std = driftNoise(m.gyro_gm_std, gm_tau, m.gyro_rrw, n.corr_time);
+  n.accel_bias_std = driftNoise(m.accel_gm_std, gm_tau, m.accel_rrw, n.corr_time);
   n.gyro_bias_initial_std = (m.gyro_turn_on_std.array().square() + m.gyro_gm_std.array().square()).sqrt();
   n.accel_bias_initial_std = (m.accel_turn_on_std.array().square() + m.accel_gm_std.array().square()).sqrt();
   // Scale factors are constants in the error model: prior std as given, and a drift of a tenth of it
@@ -109,6 +105,14 @@ ImuNoise noiseFromErrorModel(const ImuErrorModel& m) {
   n.gyro_scale_std = kScaleDriftFraction * m.gyro_scale_std;
   n.accel_scale_std = kScaleDriftFraction * m.accel_scale_std;
   return n;
+}
+
+double driftCorrTime(double gm_corr_time) { return std::max(gm_corr_time, kEstimatorCorrTime); }
+
+Eigen::Vector3d driftNoise(const Eigen::Vector3d& gm_std, const Eigen::Vector3d& gm_corr_time,
+                           const Eigen::Vector3d& rrw, double corr_time) {
+  const Eigen::Array3d q = 2.0 * gm_std.array().square() / gm_corr_time.array() + rrw.array().square();
+  return Eigen::Vector3d((q * corr_time / 2.0).sqrt());
 }
 
 Eigen::Matrix<double, 12, 1> initialSensorStd(const ImuNoise& n) {

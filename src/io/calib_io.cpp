@@ -176,6 +176,20 @@ void noiseBlock(Yaml& y, const imu::ImuNoise& n) {
   y.out << YAML::EndMap << YAML::EndMap;
 }
 
+// The in-run drift read off the curves (calib::DriftReading), from which imu.noise is made.
+void driftBlock(Yaml& y, const calib::ImuAllanFit& fit) {
+  y.out << YAML::Key << "drift" << YAML::Value << YAML::BeginMap;
+  y.vec("gyro_instability_deg_h", fit.gyro_drift.instability, u::kDegPerHourToRadPerSec, 15);
+  y.vec("gyro_drift_gm_std_deg_h", fit.gyro_drift.gm_std, u::kDegPerHourToRadPerSec, 15);
+  y.vec("gyro_drift_gm_corr_time_s", fit.gyro_drift.gm_corr_time, 1.0);
+  y.vec("gyro_rrw_deg_h_sqrt_h", fit.gyro_drift.rrw, kRadPerSecPerSqrtSecPerDegHourSqrtHour, 15);
+  y.vec("accel_instability_mgal", fit.accel_drift.instability, u::kMilliGalToMPerSec2, 15);
+  y.vec("accel_drift_gm_std_mgal", fit.accel_drift.gm_std, u::kMilliGalToMPerSec2, 15);
+  y.vec("accel_drift_gm_corr_time_s", fit.accel_drift.gm_corr_time, 1.0);
+  y.vec("accel_rrw_m_s2_sqrt_s", fit.accel_drift.rrw, 1.0, 15);
+  y.out << YAML::EndMap;
+}
+
 Status curveCsv(const std::string& path, const calib::AllanCurves& curves, bool gyro,
                 std::optional<detail::AtomicTextFile>& file) {
   auto opened = detail::AtomicTextFile::open(path);
@@ -204,6 +218,33 @@ Status curveCsv(const std::string& path, const calib::AllanCurves& curves, bool 
     file->endLine();
   }
   return Ok{};
+}
+
+// The run config's prior stds for the `initial` values (see calib_io.h).
+void multiPositionNoise(Yaml& y, const CalibSource& src, const calib::MultiPositionResult& r,
+                        const std::optional<InRunInstability>& in_run) {
+  y.out << YAML::Comment("run config imu.noise: the priors of the initial sensor errors");
+  y.out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap;
+  y.out << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
+  if (in_run) {
+    // The random walk since power-up: its mean over a test ending D after the log start has
+    // variance K^2 D / 3 about the power-up value.
+    const double span =
+        r.segments.empty() ? 0.0 : secondsBetween(src.log_start, r.segments.back().mean.t1);
+    const auto prior = [span](const Eigen::Vector3d& sigma, const Eigen::Vector3d& b,
+                              const Eigen::Vector3d& k) {
+      return Eigen::Vector3d((sigma.array().square() + 2.0 * b.array().square() +
+                              k.array().square() * span / 3.0)
+                                 .sqrt());
+    };
+    y.vec("gyro_bias_initial_std_deg_h", prior(r.gyro_bias_std, in_run->gyro, in_run->gyro_rrw),
+          u::kDegPerHourToRadPerSec, 8);
+    y.vec("accel_bias_initial_std_mgal",
+          prior(r.accel_bias_std, in_run->accel, in_run->accel_rrw), u::kMilliGalToMPerSec2, 8);
+  }
+  y.vec("accel_scale_initial_std_ppm", r.accel_scale_std, u::kPpm, 8);
+  y.vec("accel_scale_std_ppm", imu::kScaleDriftFraction * r.accel_scale_std, u::kPpm, 8);
+  y.out << YAML::EndMap << YAML::EndMap;
 }
 
 }  // namespace
@@ -241,10 +282,11 @@ Status writeAllanReport(const std::string& dir, const CalibSource& src,
   }
   for (int a = 0; a < 3; ++a) channelFits(y, std::string("accel_") + kAxes[a], fit.accel[a], 1.0);
   y.out << YAML::EndMap;
+  driftBlock(y, fit);
   y.out << YAML::Newline
         << YAML::Comment(
-               "paste into a run config: imu.noise (scale-factor stds "
-               "are not observable here and keep their defaults)");
+               "paste into a run config: imu.noise, the drift (bias priors: multi_position.yaml "
+               "with --allan; scale-factor stds are not observable here and keep their defaults)");
   noiseBlock(y, fit.noise);
   y.notes(fit.notes);
   y.out << YAML::EndMap;
@@ -331,7 +373,8 @@ Status writeRateTableReport(const std::string& path, const CalibSource& src,
 }
 
 Status writeMultiPositionReport(const std::string& path, const CalibSource& src,
-                                const calib::MultiPositionResult& r) {
+                                const calib::MultiPositionResult& r,
+                                const std::optional<InRunInstability>& in_run) {
   Yaml y;
   y.out << YAML::Comment("tandem calib multi-position: accelerometer and gyro errors");
   y.out << YAML::BeginMap;
@@ -369,7 +412,17 @@ Status writeMultiPositionReport(const std::string& path, const CalibSource& src,
   y.vec("accel_scale_ppm", r.accel_scale, u::kPpm, 8);
   y.vec("gyro_bias_deg_h", r.gyro_bias, u::kDegPerHourToRadPerSec, 8);
   y.out << YAML::EndMap;
-  y.notes(r.notes);
+  multiPositionNoise(y, src, r, in_run);
+  std::vector<std::string> notes = r.notes;
+  notes.push_back(in_run ? "bias prior std = sqrt(sigma^2 + 2 B^2 + K^2 D / 3), B and K the in-run "
+                               "instability and random walk of " +
+                               in_run->file +
+                               ": the calibration error, two independent in-run values (test and "
+                               "drive) and the walk over the test (D from the log start); the walk "
+                               "between test and drive in one power-up (K^2 dt) and a turn-on bias "
+                               "that does not repeat between power-ups are not included"
+                         : "no --allan: no bias prior stds (they need the in-run instability)");
+  y.notes(notes);
   y.out << YAML::EndMap;
   std::optional<detail::AtomicTextFile> file;
   if (Status s = finish(y, path, file); !s) return s;

@@ -122,7 +122,8 @@ TEST(AllanFit, GaussMarkovBiasIsIdentifiedFromItsPeak) {
     EXPECT_TRUE(gm.valid);
     EXPECT_NEAR(gm.sigma / q, 1.0, 0.3);
     EXPECT_NEAR(gm.corr_time / T, 1.0, 0.5);
-    EXPECT_EQ(fit.noise.gyro_bias_std[a], gm.sigma);
+    EXPECT_EQ(fit.gyro_drift.gm_std[a], gm.sigma);  // the drift reading prefers a valid GM
+    EXPECT_EQ(fit.gyro_drift.gm_corr_time[a], gm.corr_time);
   }
 }
 
@@ -230,14 +231,30 @@ TEST(AllanFit, TenMinuteLogGivesArwAndVrwWithinTenPercent) {
 TEST(AllanFit, NoiseModelCarriesTheFigures) {
   const StaticCase c{1800.0, 50.0, 3.0, 0.12, 200.0, 2000.0};
   const ImuAllanFit fit = fitAllan(allanDeviation(staticCaseLog(c).measured));
+  // The drift reading per channel: a valid Gauss-Markov, else B with the lowest point's tau unless
+  // a random walk is fitted; the random walk where fitted.
+  const auto expect_reading = [](const AxisAllanFit& f, const DriftReading& d, int a) {
+    const bool gm = f.gauss_markov.valid;
+    const bool walk = f.random_walk.status == FitStatus::kFit;
+    EXPECT_EQ(d.gm_std[a], gm ? f.gauss_markov.sigma : walk ? 0.0 : f.bias_instability.value);
+    EXPECT_EQ(d.gm_corr_time[a], gm ? f.gauss_markov.corr_time : f.tau_min);
+    EXPECT_EQ(d.rrw[a], f.random_walk.status == FitStatus::kFit ? f.random_walk.value : 0.0);
+  };
   for (int a = 0; a < 3; ++a) {
     EXPECT_EQ(fit.noise.arw[a], fit.gyro[a].white.value);
     EXPECT_EQ(fit.noise.vrw[a], fit.accel[a].white.value);
-    EXPECT_EQ(fit.noise.gyro_bias_std[a], fit.gyro[a].bias_instability.value);
-    EXPECT_EQ(fit.noise.accel_bias_std[a], fit.accel[a].bias_instability.value);
+    expect_reading(fit.gyro[a], fit.gyro_drift, a);
+    expect_reading(fit.accel[a], fit.accel_drift, a);
   }
-  EXPECT_GT(fit.noise.corr_time, 0.0);
+  // The imu.noise drift is the matched model's (imu::noiseFromErrorModel's formula).
+  EXPECT_GE(fit.noise.corr_time, 36000.0);
   EXPECT_TRUE(std::isfinite(fit.noise.corr_time));
+  const imu::ImuNoise& n = fit.noise;
+  EXPECT_EQ(n.gyro_bias_std, imu::driftNoise(fit.gyro_drift.gm_std, fit.gyro_drift.gm_corr_time,
+                                             fit.gyro_drift.rrw, n.corr_time));
+  EXPECT_EQ(n.accel_bias_std, imu::driftNoise(fit.accel_drift.gm_std, fit.accel_drift.gm_corr_time,
+                                              fit.accel_drift.rrw, n.corr_time));
+  EXPECT_FALSE(n.gyro_bias_initial_std.has_value());  // not observable from a static log
 }
 
 }  // namespace

@@ -197,5 +197,54 @@ TEST(CalibIo, RateTableAndMultiPositionInitialBlocksLoadAsARunConfig) {
   EXPECT_NEAR((init.accel_scale - mp.accel_scale).norm(), 0.0, 1e-12);
 }
 
+// multi-position --allan: the drift read back from allan.yaml, and multi_position.yaml's imu.noise
+// priors sqrt(sigma^2 + 2 B^2 + K^2 D / 3) loading as a run config.
+TEST(CalibIo, MultiPositionPriorsFromTheAllanDriftLoadAsARunConfig) {
+  const TempDir dir;
+  const AllanRun run = allanRun();
+  ASSERT_TRUE(writeAllanReport(dir.dir(), source(), run.curves, run.fit).ok());
+  const Result<InRunInstability> in_run = readAllanInstability(dir.file("allan.yaml"));
+  ASSERT_TRUE(in_run.ok()) << in_run.error().message;
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(in_run.value().gyro[a] / run.fit.gyro_drift.instability[a], 1.0, 1e-13);
+    EXPECT_NEAR(in_run.value().accel[a] / run.fit.accel_drift.instability[a], 1.0, 1e-13);
+    EXPECT_NEAR(in_run.value().accel_rrw[a], run.fit.accel_drift.rrw[a],
+                1e-13 * run.fit.accel_drift.rrw[a]);
+  }
+  calib::MultiPositionResult mp;
+  mp.gravity = 9.8;
+  mp.gyro_bias_std = Eigen::Vector3d(1.0, 2.0, 3.0) * u::kDegPerHourToRadPerSec;
+  mp.accel_bias_std = Eigen::Vector3d(1e-4, 2e-4, 3e-4);
+  mp.accel_scale_std = Eigen::Vector3d(10e-6, 20e-6, 30e-6);
+  calib::PositionSegment last;
+  last.mean.t1 = Timestamp{}.plusSeconds(600.0);
+  mp.segments.push_back(last);
+  InRunInstability drift;
+  drift.gyro = Eigen::Vector3d::Constant(2.0 * u::kDegPerHourToRadPerSec);
+  drift.accel = Eigen::Vector3d::Constant(3e-4);
+  drift.accel_rrw = Eigen::Vector3d::Constant(2e-5);
+  ASSERT_TRUE(writeMultiPositionReport(dir.file("mp.yaml"), source(), mp, drift).ok());
+  const YAML::Node m = YAML::LoadFile(dir.file("mp.yaml"));
+  YAML::Node root;
+  root["imu"]["file"] = "imu.txt";
+  root["imu"]["rate_hz"] = 50;
+  root["imu"]["noise"] = m["imu"]["noise"];
+  YAML::Emitter config;
+  config << root;
+  std::ofstream(dir.file("config.yaml")) << config.c_str() << "\n";
+  const Result<RunConfig> loaded = loadRunConfig(dir.file("config.yaml"));
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  const imu::ImuNoise& n = loaded.value().imu.noise;
+  ASSERT_TRUE(n.gyro_bias_initial_std && n.accel_bias_initial_std && n.accel_scale_initial_std);
+  EXPECT_NEAR(n.gyro_bias_initial_std->z() / u::kDegPerHourToRadPerSec, std::sqrt(9.0 + 8.0),
+              1e-6);
+  EXPECT_NEAR(n.accel_bias_initial_std->x(), std::sqrt(1e-8 + 18e-8 + 4e-10 * 600.0 / 3.0), 1e-11);
+  EXPECT_NEAR(n.accel_scale_initial_std->y(), 20e-6, 1e-12);
+  EXPECT_NEAR(n.accel_scale_std.y(), 2e-6, 1e-12);
+  // Without --allan: no bias priors.
+  ASSERT_TRUE(writeMultiPositionReport(dir.file("mp2.yaml"), source(), mp).ok());
+  EXPECT_FALSE(YAML::LoadFile(dir.file("mp2.yaml"))["imu"]["noise"]["gyro_bias_initial_std_deg_h"]);
+}
+
 }  // namespace
 }  // namespace tandem::io

@@ -3,46 +3,42 @@
 // simulated drive with that sensor". Label `slow`.
 //
 // The sensor: the automotive preset (ADIS16465 class) with misalignment 0 (the
-// 21-state filter does not model it, as in tests/ekf/sim_drives.h) and fixed
-// turn-on biases: one unit. Through the executable:
+// 21-state filter does not model it, as in tests/ekf/sim_drives.h), fixed
+// turn-on biases and accelerometer scale factors: one unit (gyro scale factors,
+// which the multi-position test does not measure, are drawn per drive with the
+// preset's std, the config's default prior). Through the executable:
 //  (a) tandem sim of a 1 h, 100 Hz static log -> tandem calib allan -> allan.yaml
-//      (imu.noise: ARW, VRW, in-run bias std, correlation time);
+//      (imu.noise: ARW, VRW, the drift std and corr_time of the matched model);
 //  (b) tandem sim of a six-position log (120 s holds) -> tandem calib
-//      multi-position -> multi_position.yaml (this unit's turn-on biases, 1-sigma).
-// The run config: the imu.noise block of allan.yaml with bias stds
-// sqrt(sigma_mp^2 + 2 B^2): the residual bias at a drive's start is the
-// calibration's error plus the difference of two independent in-run
-// (Gauss-Markov) values, then and now; the config has one std for the initial
-// covariance and the process, so the process noise is sqrt(2) generous. Allan
-// cannot see the turn-on bias; the multi-position test gives it for THIS unit,
-// and the drives are simulated with the same unit (its turn-on biases; scale
-// factors drawn per run with the preset's std, which the config's default
-// 1000 ppm states). The multi-position biases are removed from the drive's
-// increments (as a calibrated IMU driver would) and the filter starts at zero
-// bias: the filter's sensor errors are zero-mean Gauss-Markov states whose
-// ESTIMATE decays to zero with corr_time (ekf.cpp), so a 35-60 deg/h turn-on
-// given as `initial.gyro_bias_deg_h` is pulled ~15 % towards zero over 600 s
-// with T = 1 h, far beyond its std: that variant (the config's `initial`
-// keys from multi_position.yaml, raw increments) is printed, not asserted.
-// Loaded by io::loadRunConfig and run through the path of `tandem run`
-// (filterSetup, runFilterInMemory).
+//      multi-position --allan allan.yaml -> multi_position.yaml: this unit's
+//      biases and accelerometer scale factors as `initial.*`, and their prior
+//      stds imu.noise.*_initial_std_* (bias: sqrt(sigma_mp^2 + 2 B^2)).
+// The run config is exactly these: allan.yaml's imu.noise with
+// multi_position.yaml's imu.noise keys added, and (variant "initial.*")
+// multi_position.yaml's `initial` block, read by io::loadRunConfig and run
+// through the path of `tandem run` (filterSetup, runFilterInMemory). The drives
+// are simulated with the same unit. Variant "calibrated": the calibrated errors
+// removed from the increments (imu::compensate, a calibrated IMU driver) and no
+// `initial` block; variant "initial.*": the raw increments with the `initial`
+// block (the filter's Gauss-Markov mean is its prior mean, ekf.cpp).
 //
 // Monte Carlo: kRuns drives (tests/ekf/sim_drives.h drive600 at 100 Hz, two
 // 60 s GNSS outages; fixed seeds), the start drawn from the config's initial
 // covariance. NEES of [dr_n, dv_n, phi_n] (eval::errorSeries) every 5 s.
-// The asserted statistic: each run's time-averaged NEES a_r (120 epochs); the
-// runs are independent, and E[a_r] = 9 for a consistent filter whatever the
-// correlation between epochs, so the test is two-sided Student-t at 95 % on
-// the run-to-run spread: |mean(a) - 9| <= t_0.975(kRuns - 1) sd(a) / sqrt(kRuns).
-// Printed, not asserted: the per-epoch run averages against their chi^2(9 kRuns)
-// 95 % bounds (Bar-Shalom et al. 2001, Sect. 5.4.2) and the share inside, the
-// criterion of tests/ekf/monte_carlo_test.cpp, which needs the filter's model
-// to be the truth's: here the truth is the full preset (bias random walk and
-// constant scale factors, outside the filter's Gauss-Markov model), and the
-// share is ~80 % with the calibrated and with the true figures alike.
-// Compared: the true noise figures (white noise, Gauss-Markov std and T of the
-// preset, the same bias combination: printed, see the end of the test) and
-// the calibrated noise divided by 3, which must fail.
+// Asserted, two statistics:
+//  - each run's time-averaged NEES a_r (120 epochs): the runs are independent and
+//    E[a_r] = 9 for a consistent filter whatever the correlation between epochs,
+//    so a two-sided Student-t test at 95 % on the run-to-run spread,
+//    |mean(a) - 9| <= t_0.975(kRuns - 1) sd(a) / sqrt(kRuns);
+//  - the criterion of tests/ekf/monte_carlo_test.cpp: the share of check epochs
+//    whose run average lies inside the two-sided chi^2(9 kRuns)/kRuns 95 % bounds
+//    (Bar-Shalom et al. 2001, Sect. 5.4.2) > 0.90.
+// Both variants are asserted. Compared: the true figures (noiseFromErrorModel of
+// the unit, the same prior combination with the true instability and walk),
+// printed; the calibrated noise divided by 3 (white noise, drift and bias
+// priors), which must fail.
+// TANDEM_NEES_DUMP=1 prints, per check epoch, the run-averaged NEES and its
+// position, velocity (diagonal) and attitude blocks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -56,6 +52,7 @@
 #include "tandem/core/chi2.h"
 #include "tandem/core/rotation.h"
 #include "tandem/eval/metrics.h"
+#include "tandem/imu/sensor_errors.h"
 #include "tandem/io/config.h"
 
 namespace tandem::testing {
@@ -68,6 +65,7 @@ constexpr double kCheckEvery = 5.0;  // [s]
 constexpr double kImuRateHz = 100.0;
 const Eigen::Vector3d kGyroTurnOnDegH(35.0, -60.0, 20.0);
 const Eigen::Vector3d kAccelTurnOnUg(4000.0, -3000.0, 6000.0);
+const Eigen::Vector3d kAccelScalePpm(-500.0, 800.0, 300.0);
 
 std::string vec(const Eigen::Vector3d& v) {
   char text[96];
@@ -78,7 +76,8 @@ std::string vec(const Eigen::Vector3d& v) {
 std::string unitImuSection() {
   return "imu: {rate_hz: 100, grade: automotive, gyro_misalignment_std_deg: 0, "
          "accel_misalignment_std_deg: 0, gyro_bias_deg_h: " +
-         vec(kGyroTurnOnDegH) + ", accel_bias_ug: " + vec(kAccelTurnOnUg) + "}\n";
+         vec(kGyroTurnOnDegH) + ", accel_bias_ug: " + vec(kAccelTurnOnUg) +
+         ", accel_scale_ppm: " + vec(kAccelScalePpm) + "}\n";
 }
 
 imu::ImuErrorModel unitModel() {
@@ -86,20 +85,24 @@ imu::ImuErrorModel unitModel() {
   m.gyro_misalignment_std = m.accel_misalignment_std = 0.0;
   m.gyro_bias = kGyroTurnOnDegH * u::kDegPerHourToRadPerSec;
   m.accel_bias = kAccelTurnOnUg * u::kMicroGToMPerSec2;
+  m.accel_scale = kAccelScalePpm * u::kPpm;
   return m;
 }
 
 Eigen::Vector3d vector3(const YAML::Node& n) { return {at(n, 0), at(n, 1), at(n, 2)}; }
 
+// What calib wrote, datasheet units.
 struct Calibrated {
-  YAML::Node noise;    // allan.yaml imu.noise (datasheet units)
+  YAML::Node noise;    // allan.yaml imu.noise with multi_position.yaml imu.noise added
   YAML::Node initial;  // multi_position.yaml initial
+  YAML::Node drift;    // allan.yaml drift (printed)
   Eigen::Vector3d gyro_bias_std_deg_h, accel_bias_std_mgal;  // multi-position 1-sigma
+  double test_span_s = 0.0;  // log start to the end of the last position
 };
 
-Calibrated calibrateUnit(const SimTempDir& dir) {
+Calibrated calibrateUnit(const SimTempDir& dir, const SimTempDir& static_dir,
+                         const SimTempDir& six_dir) {
   Calibrated c;
-  const SimTempDir static_dir, six_dir;
   const std::string head = "seed: 61\nsite: {lat_deg: 30.53, h_m: 25.0}\n" + unitImuSection();
   const SimCalibRun allan = simThenCalib(
       static_dir,
@@ -109,67 +112,88 @@ Calibrated calibrateUnit(const SimTempDir& dir) {
       six_dir,
       dir.write("six.yaml", "kind: multi_position\n" + head +
                                 "multi_position: {hold_s: 120, transition_s: 5}\n"),
-      "multi_position.yaml");
-  c.noise = allan.report["imu"]["noise"];
+      "multi_position.yaml", " --allan '" + static_dir.file("sim") + "/calib/allan.yaml'");
+  c.noise = YAML::Clone(allan.report["imu"]["noise"]);
+  for (const auto& kv : six.report["imu"]["noise"]) c.noise[kv.first.as<std::string>()] = kv.second;
   c.initial = six.report["initial"];
+  c.drift = allan.report["drift"];
+  const YAML::Node positions = six.report["positions"];
+  c.test_span_s = positions[positions.size() - 1]["t1_s"].as<double>();
   c.gyro_bias_std_deg_h = vector3(six.report["gyro_bias_std_deg_h"]);
   c.accel_bias_std_mgal =
       vector3(six.report["accel_bias_std_mg"]) * (u::kMilliGToMPerSec2 / u::kMilliGalToMPerSec2);
   return c;
 }
 
-// White noise, in-run bias std (per sensor) and correlation time, datasheet units.
-struct NoiseFigures {
-  Eigen::Vector3d arw_deg_sqrt_h, vrw_m_s_sqrt_h, gyro_bias_deg_h, accel_bias_mgal;
-  double corr_time_h = 1.0;
-};
-
-NoiseFigures fromAllan(const YAML::Node& noise) {
-  return {vector3(noise["arw_deg_sqrt_h"]), vector3(noise["vrw_m_s_sqrt_h"]),
-          vector3(noise["gyro_bias_std_deg_h"]), vector3(noise["accel_bias_std_mgal"]),
-          noise["corr_time_h"].as<double>()};
-}
-
-NoiseFigures trueFigures() {
-  const imu::ImuErrorModel m = unitModel();
-  return {m.arw / u::kDegPerSqrtHourToRadPerSqrtSec,
-          m.vrw / u::kMPerSecPerSqrtHourToMPerSecPerSqrtSec,
-          m.gyro_gm_std / u::kDegPerHourToRadPerSec, m.accel_gm_std / u::kMilliGalToMPerSec2,
-          m.gm_corr_time / u::kSecondsPerHour};
-}
-
-NoiseFigures scaled(NoiseFigures n, double factor) {
-  n.arw_deg_sqrt_h *= factor;
-  n.vrw_m_s_sqrt_h *= factor;
-  n.gyro_bias_deg_h *= factor;
-  n.accel_bias_mgal *= factor;
+YAML::Node flowVector(const Eigen::Vector3d& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (int k = 0; k < 3; ++k) n.push_back(v[k]);
+  n.SetStyle(YAML::EmitterStyle::Flow);
   return n;
 }
 
-Eigen::Vector3d combined(const Eigen::Vector3d& calibration_std, const Eigen::Vector3d& in_run) {
-  return (calibration_std.array().square() + 2.0 * in_run.array().square()).sqrt();
+// The unit's true figures in the calibrated block's keys: the matched model
+// (imu::noiseFromErrorModel) of its white noise and drift, and the bias prior
+// sqrt(sigma_mp^2 + 2 s_gm^2 + K^2 D / 3) with the true instability and walk; scale keys as
+// calibrated.
+YAML::Node trueNoise(const Calibrated& c) {
+  const imu::ImuErrorModel m = unitModel();
+  const imu::ImuNoise n = imu::noiseFromErrorModel(m);
+  YAML::Node out = YAML::Clone(c.noise);
+  const double span = c.test_span_s;
+  const auto prior = [span](const Eigen::Vector3d& sigma, const Eigen::Vector3d& s_gm,
+                            const Eigen::Vector3d& k) {
+    return Eigen::Vector3d(
+        (sigma.array().square() + 2.0 * s_gm.array().square() + k.array().square() * span / 3.0)
+            .sqrt());
+  };
+  const double gyro_rrw_unit = u::kDegPerHourToRadPerSec;  // deg/h/sqrt(s)
+  const double accel_rrw_unit = u::kMilliGalToMPerSec2;    // mGal/sqrt(s)
+  out["arw_deg_sqrt_h"] = flowVector(n.arw / u::kDegPerSqrtHourToRadPerSqrtSec);
+  out["vrw_m_s_sqrt_h"] = flowVector(n.vrw / u::kMPerSecPerSqrtHourToMPerSecPerSqrtSec);
+  out["gyro_bias_std_deg_h"] = flowVector(n.gyro_bias_std / u::kDegPerHourToRadPerSec);
+  out["accel_bias_std_mgal"] = flowVector(n.accel_bias_std / u::kMilliGalToMPerSec2);
+  out["corr_time_h"] = n.corr_time / u::kSecondsPerHour;
+  out["gyro_bias_initial_std_deg_h"] =
+      flowVector(prior(c.gyro_bias_std_deg_h, m.gyro_gm_std / u::kDegPerHourToRadPerSec,
+                       m.gyro_rrw / gyro_rrw_unit));
+  out["accel_bias_initial_std_mgal"] =
+      flowVector(prior(c.accel_bias_std_mgal, m.accel_gm_std / u::kMilliGalToMPerSec2,
+                       m.accel_rrw / accel_rrw_unit));
+  return out;
 }
 
-// The run config text as a user would write it, read by io::loadRunConfig.
-// With `initial_biases` the calibrated biases are the filter's initial estimate.
-io::RunConfig runConfig(const SimTempDir& dir, const std::string& name, const NoiseFigures& n,
-                        const Calibrated& c, bool initial_biases) {
-  const std::string text =
-      "imu:\n  file: imu.txt\n  format: increments\n  rate_hz: 100\n  noise:\n"
-      "    arw_deg_sqrt_h: " + vec(n.arw_deg_sqrt_h) + "\n    vrw_m_s_sqrt_h: " +
-      vec(n.vrw_m_s_sqrt_h) + "\n    gyro_bias_std_deg_h: " +
-      vec(combined(c.gyro_bias_std_deg_h, n.gyro_bias_deg_h)) +
-      "\n    accel_bias_std_mgal: " + vec(combined(c.accel_bias_std_mgal, n.accel_bias_mgal)) +
-      "\n    corr_time_h: " + std::to_string(n.corr_time_h) +
-      "\ngnss: {file: gnss.txt, format: i2nav, lever_arm_m: [1.72, 0.30, -1.49], "
-      "use_velocity: true}\n"
-      "initial:\n  pos_std_m: [0.1, 0.1, 0.2]\n  vel_std_m_s: [0.05, 0.05, 0.05]\n"
-      "  rpy_std_deg: [0.2, 0.2, 1.0]\n" +
-      (initial_biases ? "  gyro_bias_deg_h: " + vec(vector3(c.initial["gyro_bias_deg_h"])) +
-                            "\n  accel_bias_mgal: " + vec(vector3(c.initial["accel_bias_mgal"])) + "\n"
-                      : std::string()) +
-      "ekf: {gate_probability: 0}\n";
-  auto config = io::loadRunConfig(dir.write(name + ".yaml", text));
+// The calibrated block with white noise, drift and bias priors divided by `factor`.
+YAML::Node understated(const Calibrated& c, double factor) {
+  YAML::Node out = YAML::Clone(c.noise);
+  for (const char* key : {"arw_deg_sqrt_h", "vrw_m_s_sqrt_h", "gyro_bias_std_deg_h",
+                          "accel_bias_std_mgal", "gyro_bias_initial_std_deg_h",
+                          "accel_bias_initial_std_mgal"}) {
+    out[key] = flowVector(vector3(c.noise[key]) / factor);
+  }
+  return out;
+}
+
+// The run config as a user would paste it, read by io::loadRunConfig. With
+// `initial_errors` multi_position.yaml's `initial` block is the filter's initial estimate.
+io::RunConfig runConfig(const SimTempDir& dir, const std::string& name, const YAML::Node& noise,
+                        const Calibrated& c, bool initial_errors) {
+  YAML::Node root;
+  root["imu"]["file"] = "imu.txt";
+  root["imu"]["format"] = "increments";
+  root["imu"]["rate_hz"] = 100;
+  root["imu"]["noise"] = noise;
+  root["gnss"] = YAML::Load(
+      "{file: gnss.txt, format: i2nav, lever_arm_m: [1.72, 0.30, -1.49], use_velocity: true}");
+  root["initial"] = YAML::Load(
+      "{pos_std_m: [0.1, 0.1, 0.2], vel_std_m_s: [0.05, 0.05, 0.05], rpy_std_deg: [0.2, 0.2, 1.0]}");
+  if (initial_errors) {
+    for (const auto& kv : c.initial) root["initial"][kv.first.as<std::string>()] = kv.second;
+  }
+  root["ekf"]["gate_probability"] = 0;
+  YAML::Emitter text;
+  text << root;
+  auto config = io::loadRunConfig(dir.write(name + ".yaml", std::string(text.c_str()) + "\n"));
   EXPECT_TRUE(config.ok()) << (config.ok() ? "" : config.error().message);
   return config.ok() ? config.value() : io::RunConfig{};
 }
@@ -177,20 +201,20 @@ io::RunConfig runConfig(const SimTempDir& dir, const std::string& name, const No
 struct Variant {
   std::string name;
   io::RunConfig config;
-  bool compensate = true;  // remove the multi-position biases from the increments
+  bool compensate = true;  // remove the calibrated errors from the increments
   std::vector<double> nees_sum;   // per check epoch, over the runs
+  std::vector<double> block_sum[3];  // position, velocity (diagonal), attitude
   std::vector<double> run_means;  // time-averaged NEES of each run
 };
 
-// The increments with the calibrated biases removed: dtheta - b_g dt, dv - b_a dt.
+// The increments with the calibrated errors (multi_position.yaml `initial`) removed.
 imu::ImuLog compensated(const imu::ImuLog& log, const Calibrated& c) {
-  const Eigen::Vector3d b_g = vector3(c.initial["gyro_bias_deg_h"]) * u::kDegPerHourToRadPerSec;
-  const Eigen::Vector3d b_a = vector3(c.initial["accel_bias_mgal"]) * u::kMilliGalToMPerSec2;
+  imu::SensorErrors e;
+  e.gyro_bias = vector3(c.initial["gyro_bias_deg_h"]) * u::kDegPerHourToRadPerSec;
+  e.accel_bias = vector3(c.initial["accel_bias_mgal"]) * u::kMilliGalToMPerSec2;
+  e.accel_scale = vector3(c.initial["accel_scale_ppm"]) * u::kPpm;
   imu::ImuLog out = log;
-  for (imu::ImuSample& s : out) {
-    s.dtheta_b -= b_g * s.dt;
-    s.dv_b -= b_a * s.dt;
-  }
+  for (imu::ImuSample& s : out) s = imu::compensate(s, e);
   return out;
 }
 
@@ -231,7 +255,14 @@ void addNees(const sim::SimOutput& o, const Calibrated& c, Variant& v, std::uint
   for (const eval::ErrorSample& s : series.samples) {
     const double t = secondsBetween(o.truth.front().t, s.error.t);
     if (std::fmod(t + 1e-6, kCheckEvery) > 2e-6) continue;
-    if (v.nees_sum.size() <= k) v.nees_sum.resize(k + 1, 0.0);
+    if (v.nees_sum.size() <= k) {
+      v.nees_sum.resize(k + 1, 0.0);
+      for (auto& b : v.block_sum) b.resize(k + 1, 0.0);
+    }
+    const Eigen::Vector3d z_v = s.error.dv_n.cwiseQuotient(s.std.segment<3>(3));
+    v.block_sum[0][k] += s.nees_position;
+    v.block_sum[1][k] += z_v.squaredNorm();
+    v.block_sum[2][k] += s.nees_attitude;
     v.nees_sum[k++] += s.nees;
     run_sum += s.nees;
   }
@@ -260,25 +291,19 @@ Verdict judge(const Variant& v, double lo, double hi) {
 }
 
 TEST(CalibratedNoiseNees, CalibratedNoiseGivesAConsistentFilter) {
-  const SimTempDir dir;
-  const Calibrated c = calibrateUnit(dir);
-  ASSERT_TRUE(c.noise.IsDefined() && c.initial.IsDefined());
-  const NoiseFigures allan = fromAllan(c.noise), truth = trueFigures();
-  std::printf("[figure] calibrated unit: ARW %s deg/sqrt(h), VRW %s m/s/sqrt(h), in-run bias %s "
-              "deg/h, %s mGal, T %.3f h (true: %s, %s, %s, %s, %.3f h); multi-position 1-sigma %s "
-              "deg/h, %s mGal\n",
-              vec(allan.arw_deg_sqrt_h).c_str(), vec(allan.vrw_m_s_sqrt_h).c_str(),
-              vec(allan.gyro_bias_deg_h).c_str(), vec(allan.accel_bias_mgal).c_str(),
-              allan.corr_time_h, vec(truth.arw_deg_sqrt_h).c_str(),
-              vec(truth.vrw_m_s_sqrt_h).c_str(), vec(truth.gyro_bias_deg_h).c_str(),
-              vec(truth.accel_bias_mgal).c_str(), truth.corr_time_h,
-              vec(c.gyro_bias_std_deg_h).c_str(), vec(c.accel_bias_std_mgal).c_str());
+  const SimTempDir dir, static_dir, six_dir;
+  const Calibrated c = calibrateUnit(dir, static_dir, six_dir);
+  ASSERT_TRUE(c.noise.IsMap() && c.initial.IsMap() && c.drift.IsMap());
+  ASSERT_TRUE(c.noise["gyro_bias_initial_std_deg_h"].IsDefined()) << "multi-position --allan";
+  YAML::Emitter shown;
+  shown << YAML::Flow << c.noise << c.drift << c.initial;
+  std::printf("[figure] calibrated unit: imu.noise, drift, initial: %s\n", shown.c_str());
   std::vector<Variant> variants = {
-      {"calibrated", runConfig(dir, "calibrated", allan, c, false), true, {}, {}},
-      {"true", runConfig(dir, "true", truth, c, false), true, {}, {}},
-      {"calibrated / 3", runConfig(dir, "under", scaled(allan, 1.0 / 3.0), c, false), true, {}, {}},
-      {"calibrated, biases as initial.* on the raw log:", runConfig(dir, "initial", allan, c, true),
-       false, {}, {}}};
+      {"calibrated", runConfig(dir, "calibrated", c.noise, c, false), true, {}, {}, {}},
+      {"true", runConfig(dir, "true", trueNoise(c), c, false), true, {}, {}, {}},
+      {"calibrated / 3", runConfig(dir, "under", understated(c, 3.0), c, false), true, {}, {}, {}},
+      {"calibrated, errors as initial.* on the raw log:", runConfig(dir, "initial", c.noise, c, true),
+       false, {}, {}, {}}};
   for (int run = 0; run < kRuns; ++run) {
     sim::Scenario s = drive600(imu::ImuGrade::kAutomotive, 6100 + run);
     s.imu_rate_hz = kImuRateHz;
@@ -299,18 +324,23 @@ TEST(CalibratedNoiseNees, CalibratedNoiseGivesAConsistentFilter) {
                 r.consistent() ? "consistent" : "inconsistent", 100.0 * r.inside,
                 v.nees_sum.size(), lo, hi);
     if (std::getenv("TANDEM_NEES_DUMP") != nullptr) {
+      std::printf("  t_s nees pos vel(diag) att\n");
       for (std::size_t k = 0; k < v.nees_sum.size(); ++k) {
-        std::printf("%zu:%.1f ", k * 5, v.nees_sum[k] / kRuns);
+        std::printf("  %zu %.2f %.2f %.2f %.2f\n", k * 5, v.nees_sum[k] / kRuns,
+                    v.block_sum[0][k] / kRuns, v.block_sum[1][k] / kRuns, v.block_sum[2][k] / kRuns);
       }
-      std::printf("\n");
     }
   }
-  EXPECT_TRUE(verdicts[0].consistent()) << "calibrated noise";
-  // verdicts[1] (true figures) is a comparison, not asserted: with the same
-  // sqrt(sigma_mp^2 + 2 sigma^2) bias std its process noise is sqrt(2) generous,
-  // and it comes out conservative (time-averaged NEES below 9).
+  EXPECT_TRUE(verdicts[0].consistent()) << "calibrated noise, time-averaged";
+  EXPECT_GT(verdicts[0].inside, 0.90) << "calibrated noise, per epoch";
+  // verdicts[1] (true figures) is a comparison, printed.
   EXPECT_FALSE(verdicts[2].consistent()) << "under-stated noise must fail";
   EXPECT_GT(verdicts[2].mean, 9.0 + verdicts[2].half_width);
+  EXPECT_LT(verdicts[2].inside, 0.90);
+  // The calibrated errors as the filter's initial estimate on the raw log: consistent since the
+  // Gauss-Markov mean is the prior mean (ekf.cpp).
+  EXPECT_TRUE(verdicts[3].consistent()) << "initial.* on the raw log, time-averaged";
+  EXPECT_GT(verdicts[3].inside, 0.90) << "initial.* on the raw log, per epoch";
 }
 
 }  // namespace

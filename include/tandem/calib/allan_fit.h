@@ -109,17 +109,34 @@ AxisAllanFit fitAllanAxis(const std::vector<double>& tau, const std::vector<doub
                           const std::vector<double>& rel_error,
                           const AllanFitOptions& options = {});
 
+// One sensor's in-run drift as read off its curves, per axis (SI): the bias instability as a
+// first-order Gauss-Markov (std, correlation time) and the random-walk density. The instability:
+// the Gauss-Markov fit (sigma, T) where valid; else, when the curve ends in a fitted random walk,
+// none (gm_std 0: the floor before the walk is then mostly where white noise and walk cross, and
+// counting it as a drift of 2 B^2 / tau_min too would count the same rise twice); else B (the flat
+// floor, or its bound) with the tau of the lowest point as correlation time. The random walk: K
+// where fitted, else 0 (one hidden under the floor has K^2 tau_min / 3 <= 0.44 B^2, i.e.
+// K^2 <= 1.32 B^2 / tau_min, below the 2 B^2 / tau_min counted for B, which covers it).
+// `instability` is the level s_gm (GM sigma or B) whatever the walk: the stationary in-run spread
+// a bias calibrated at another time has (multi_position.yaml's prior).
+struct DriftReading {
+  Eigen::Vector3d instability = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gm_std = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gm_corr_time = Eigen::Vector3d::Constant(3600.0);  // [s]
+  Eigen::Vector3d rrw = Eigen::Vector3d::Zero();
+};
+
 struct ImuAllanFit {
   std::array<AxisAllanFit, 3> gyro;
   std::array<AxisAllanFit, 3> accel;
-  // The estimator noise model these give: arw, vrw = N; bias std = B where
-  // the flat floor is fitted, else the Gauss-Markov sigma where that fit is
-  // valid, else the bound on B (the in-run instability: a constant turn-on
-  // bias does not show in an Allan curve); corr_time = the median over the
-  // channels of tau_min (floor) or T (Gauss-Markov) when at least
-  // min_corr_time_channels of the six give one, else
-  // options.default_corr_time. Scale-factor stds keep the ImuNoise
-  // defaults (not observable from a static log).
+  DriftReading gyro_drift, accel_drift;
+  // The estimator noise model these give (the drift part of docs/ekf.md#sensor-error-model, the
+  // formula of imu::noiseFromErrorModel): arw, vrw = N; corr_time = imu::driftCorrTime(the median
+  // over the channels of the drift's correlation time where at least min_corr_time_channels of the
+  // six show a floor or a valid Gauss-Markov, else options.default_corr_time), i.e. at least 10 h;
+  // bias std = imu::driftNoise(gm_std, gm_corr_time, rrw, corr_time). The prior (initial) stds are
+  // not set: a constant turn-on bias does not show in an Allan curve (multi-position or rate-table
+  // test). Scale-factor stds keep the ImuNoise defaults (not observable from a static log).
   imu::ImuNoise noise;
   bool corr_time_from_data = false;
   std::vector<std::string> notes;

@@ -77,6 +77,19 @@ ImuErrorModel errorModelPreset(ImuGrade grade);
 // driving density equals the instability's plus the random walk's (2 s_gm^2 / tau_gm + q_rw);
 // scale factors (constants in the error model): prior std as given, Gauss-Markov std a tenth of it.
 ImuNoise noiseFromErrorModel(const ImuErrorModel& model);
+// The matched model's drift, shared by noiseFromErrorModel and `tandem calib allan`: the
+// estimator's correlation time for an instability of correlation time gm_corr_time [s],
+// max(gm_corr_time, 10 h) ...
+double driftCorrTime(double gm_corr_time);
+// ... and a constant scale factor known to s_s: prior s_s, drift std kScaleDriftFraction s_s.
+inline constexpr double kScaleDriftFraction = 0.1;
+// ... and, per axis, the std of the Gauss-Markov drift state of correlation time corr_time [s]
+// whose driving density 2 sigma^2 / corr_time equals the truth's short-term drift, an instability
+// Gauss-Markov (gm_std, gm_corr_time) plus a random walk of density rrw:
+// sigma = sqrt((2 gm_std^2 / gm_corr_time + rrw^2) corr_time / 2) (Groves 2013, eq. 14.83).
+// Units: gm_std and sigma [rad/s] or [m/s^2], rrw [rad/s/sqrt(s)] or [m/s^2/sqrt(s)].
+Eigen::Vector3d driftNoise(const Eigen::Vector3d& gm_std, const Eigen::Vector3d& gm_corr_time,
+                           const Eigen::Vector3d& rrw, double corr_time);
 // noiseFromErrorModel(errorModelPreset(grade)).
 ImuNoise noisePreset(ImuGrade grade);
 

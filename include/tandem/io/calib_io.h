@@ -14,10 +14,19 @@
 //     digits so io::loadRunConfig reads back the same SI values.
 // allan_gyro.csv / allan_accel.csv: tau_s, clusters, rel_error, then per axis
 //   the deviation and its 1-sigma band (deg/h for gyros, m/s^2 for accels).
+//   drift: the in-run drift read off the curves (calib::DriftReading):
+//     {gyro,accel}_instability (Gauss-Markov std), ..._corr_time_s, ..._rrw;
+//     imu.noise's bias stds and corr_time are made from it by imu::driftNoise.
 // rate_table.yaml / multi_position.yaml: the figures with 1-sigma
 //   uncertainties, per-segment details and an `initial` block with the run
 //   config's initial sensor-error keys (gyro_bias_deg_h, gyro_scale_ppm,
-//   accel_bias_mgal, accel_scale_ppm).
+//   accel_bias_mgal, accel_scale_ppm). multi_position.yaml also has an
+//   imu.noise block: accel_scale_initial_std_ppm = sigma, accel_scale_std_ppm =
+//   imu::kScaleDriftFraction sigma, and, given the unit's in-run instability
+//   B and random walk K (from allan.yaml), {gyro,accel}_bias_initial_std =
+//   sqrt(sigma^2 + 2 B^2 + K^2 D / 3) (calibration error, two independent
+//   in-run values, test and drive, and the walk over a test ending D after the
+//   log start).
 // Non-finite values are never written: they are an error.
 #include <optional>
 #include <string>
@@ -47,7 +56,19 @@ Status writeRateTableReport(const std::string& path, const CalibSource& source,
                             const calib::RateTableResult& result,
                             calib::TableAxisDirection direction);
 
+// The in-run drift of a unit, from an allan.yaml: instability (Gauss-Markov std) and random walk
+// per axis, SI.
+struct InRunInstability {
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();       // [rad/s]
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();      // [m/s^2]
+  Eigen::Vector3d gyro_rrw = Eigen::Vector3d::Zero();   // [rad/s/sqrt(s)]
+  Eigen::Vector3d accel_rrw = Eigen::Vector3d::Zero();  // [m/s^2/sqrt(s)]
+  std::string file;
+};
+Result<InRunInstability> readAllanInstability(const std::string& allan_yaml);
+
 Status writeMultiPositionReport(const std::string& path, const CalibSource& source,
-                                const calib::MultiPositionResult& result);
+                                const calib::MultiPositionResult& result,
+                                const std::optional<InRunInstability>& in_run = std::nullopt);
 
 }  // namespace tandem::io

@@ -1,0 +1,67 @@
+// Reading back what `tandem calib multi-position --allan` needs from an allan.yaml (calib_io.h).
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+
+#include "tandem/core/units.h"
+#include "tandem/io/calib_io.h"
+
+namespace tandem::io {
+namespace {
+
+// A non-negative finite 3-vector drift.KEY, scaled to SI.
+Result<Eigen::Vector3d> driftVector(const YAML::Node& drift, const std::string& path,
+                                    const char* key, double si_per_unit) {
+  const YAML::Node node = drift[key];
+  const auto line = [&](const YAML::Node& n) { return n.Mark().is_null() ? 0 : n.Mark().line + 1; };
+  if (!node.IsSequence() || node.size() != 3) {
+    return fileError(path, line(node.IsDefined() ? node : drift),
+                     std::string("drift.") + key + ": expected a sequence of 3 numbers");
+  }
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) {
+    double x = 0.0;
+    if (!YAML::convert<double>::decode(node[k], x) || !std::isfinite(x) || x < 0.0) {
+      return fileError(path, line(node[k]),
+                       std::string("drift.") + key + ": expected a number >= 0, found " +
+                           node[k].Scalar());
+    }
+    v[k] = x * si_per_unit;
+  }
+  return v;
+}
+
+}  // namespace
+
+Result<InRunInstability> readAllanInstability(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    return fileError(path, 0, "cannot open the allan report");
+  } catch (const YAML::ParserException& e) {
+    return fileError(path, e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax error: " + e.msg);
+  }
+  const YAML::Node drift = root["drift"];
+  if (!drift.IsMap()) {
+    return fileError(path, 0, "no drift block (expected the allan.yaml of tandem calib allan)");
+  }
+  InRunInstability out;
+  out.file = path;
+  auto gyro = driftVector(drift, path, "gyro_instability_deg_h", units::kDegPerHourToRadPerSec);
+  if (!gyro) return gyro.error();
+  auto accel = driftVector(drift, path, "accel_instability_mgal", units::kMilliGalToMPerSec2);
+  if (!accel) return accel.error();
+  auto gyro_rrw = driftVector(drift, path, "gyro_rrw_deg_h_sqrt_h",
+                              units::kDegPerHourToRadPerSec / units::kSqrtSecondsPerHour);
+  if (!gyro_rrw) return gyro_rrw.error();
+  auto accel_rrw = driftVector(drift, path, "accel_rrw_m_s2_sqrt_s", 1.0);
+  if (!accel_rrw) return accel_rrw.error();
+  out.gyro = gyro.value();
+  out.accel = accel.value();
+  out.gyro_rrw = gyro_rrw.value();
+  out.accel_rrw = accel_rrw.value();
+  return out;
+}
+
+}  // namespace tandem::io
