@@ -71,10 +71,11 @@ struct SmootherOptions {
   // Sliding window.
   double window_s = 30.0;
   int window_max_iterations = 6;
-  // Relative cost change at which a window solve stops. The cost's round-off
-  // floor (ECEF differences, ~1e-9 m against sub-mm preintegration std) is
-  // ~1e-7 of it, so tighter tolerances only spend iterations on rejected steps.
-  double window_function_tolerance = 1e-6;
+  // Relative cost change at which a window solve stops. 1e-4 of a cost of
+  // ~500 (a 30 s window) is a chi-square change of ~0.1: statistically nothing,
+  // and on the simulated drives the outputs equal those at 1e-6 to 4 digits
+  // while the window is 25 % faster (docs/smoother.md, bench_window_profile).
+  double window_function_tolerance = 1e-4;
 };
 
 }  // namespace tandem::smoother
