@@ -12,24 +12,15 @@
 #include "commands/sim_command.h"
 #include "tandem/io/trajectory_io.h"
 
+#include "../io/io_test_support.h"
+
 namespace tandem::app {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path tempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("tandem_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string readAll(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using io::testing::readAll;
+using io::testing::TempDir;
 
 // A 60 s tactical drive with 1 Hz GNSS, written by `tandem sim`.
 fs::path simulatedCase(const fs::path& dir) {
@@ -50,7 +41,8 @@ fs::path simulatedCase(const fs::path& dir) {
 }
 
 TEST(Cli, SimRunEvalEndToEnd) {
-  const fs::path dir = tempDir("e2e");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   for (const char* f : {"imu.txt", "gnss.txt", "truth.nav", "truth.csv", "config.yaml"}) {
     EXPECT_TRUE(fs::exists(data / f)) << f;
@@ -78,7 +70,8 @@ TEST(Cli, SimRunEvalEndToEnd) {
 
 TEST(Cli, WindowWritesTheLaggedAndTheCausalStream) {
   if (!estimatorAvailable("window")) GTEST_SKIP() << "a build without the smoother";
-  const fs::path dir = tempDir("window");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   std::ostringstream out, err;
   RunOptions run;
@@ -94,7 +87,8 @@ TEST(Cli, WindowWritesTheLaggedAndTheCausalStream) {
 }
 
 TEST(Cli, NavWritesTheEstimatesAsI2navFilesToo) {
-  const fs::path dir = tempDir("nav");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   std::ostringstream out, err;
   RunOptions run;
@@ -119,7 +113,8 @@ TEST(Cli, NavWritesTheEstimatesAsI2navFilesToo) {
 }
 
 TEST(Cli, UnknownAndUnavailableEstimatorsAreUsageErrors) {
-  const fs::path dir = tempDir("est");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   std::ostringstream out, err;
   RunOptions run;
@@ -130,7 +125,8 @@ TEST(Cli, UnknownAndUnavailableEstimatorsAreUsageErrors) {
 }
 
 TEST(Cli, BadConfigNamesFileAndLine) {
-  const fs::path dir = tempDir("cfg");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path cfg = dir / "bad.yaml";
   std::ofstream(cfg) << "imu:\n  file: imu.txt\n  rate_hz: 200\n  colour: blue\n";
   std::ostringstream out, err;
@@ -142,7 +138,8 @@ TEST(Cli, BadConfigNamesFileAndLine) {
 }
 
 TEST(Cli, MissingInputFileIsAnErrorAndNothingIsWritten) {
-  const fs::path dir = tempDir("missing");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   fs::remove(data / "imu.txt");
   std::ostringstream out, err;
@@ -156,7 +153,8 @@ TEST(Cli, MissingInputFileIsAnErrorAndNothingIsWritten) {
 }
 
 TEST(Cli, BadOutageSpecIsAUsageError) {
-  const fs::path dir = tempDir("outage");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   std::ostringstream out, err;
   RunOptions run;
@@ -169,7 +167,8 @@ TEST(Cli, BadOutageSpecIsAUsageError) {
 }
 
 TEST(Cli, RefusesToOverwriteAnInput) {
-  const fs::path dir = tempDir("overwrite");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   // The GNSS input is called ekf.csv and lives where the output would go.
   fs::rename(data / "gnss.txt", data / "ekf.csv");

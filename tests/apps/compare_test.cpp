@@ -16,24 +16,15 @@
 #include "commands/sim_command.h"
 #include "tandem/io/gnss_reader.h"
 
+#include "../io/io_test_support.h"
+
 namespace tandem::app {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path tempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("tandem_compare_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string readAll(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using io::testing::readAll;
+using io::testing::TempDir;
 
 // 100 s automotive-grade drive (100 Hz IMU, 1 Hz GNSS with velocity), turns at 40-50 s and 70-78 s.
 fs::path simulatedCase(const fs::path& dir) {
@@ -65,7 +56,8 @@ bool insideAny(Timestamp t, const std::vector<eval::Interval>& outages) {
 }
 
 TEST(Compare, EndToEndOnASimulatedDrive) {
-  const fs::path dir = tempDir("e2e");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   CompareOptions o;
   o.config_path = (data / "config.yaml").string();
@@ -118,7 +110,8 @@ TEST(Compare, EndToEndOnASimulatedDrive) {
 // outages withheld every trajectory is bit-identical to the unaltered run, and
 // no estimator reports having used an epoch inside an outage.
 TEST(Compare, WithheldEpochsNeverReachAnyEstimator) {
-  const fs::path dir = tempDir("leak");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   auto original = io::readGnssI2nav((data / "gnss.txt").string());
   ASSERT_TRUE(original.ok());
@@ -193,7 +186,8 @@ TEST(Compare, WithheldEpochsNeverReachAnyEstimator) {
 }
 
 TEST(Compare, OutageStudyDoesNotDependOnTheThreadCount) {
-  const fs::path dir = tempDir("study");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   auto c = loadCompareCase((data / "config.yaml").string(), "", {});
   ASSERT_TRUE(c.ok()) << c.error().message;
@@ -234,7 +228,8 @@ TEST(Compare, OutageStudyDoesNotDependOnTheThreadCount) {
 }
 
 TEST(Compare, UsageErrors) {
-  const fs::path dir = tempDir("usage");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   CompareOptions o;
   o.config_path = (data / "config.yaml").string();
@@ -262,7 +257,8 @@ TEST(Compare, UsageErrors) {
 }
 
 TEST(Compare, WithoutPythonTheNumbersAreStillWritten) {
-  const fs::path dir = tempDir("nopy");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   ::setenv("TANDEM_PYTHON", "/nonexistent/python3", 1);
   CompareOptions o;

@@ -5,11 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <chrono>
 #include <filesystem>
 #include <sstream>
 
+#include "../io/io_test_support.h"
 #include "tandem/core/units.h"
 #include "tandem/io/imu_reader.h"
 #include "tandem/sim/calibration_logs.h"
@@ -20,25 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using units::degToRad;
 
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() /
-            ("tandem_calib_cmd_" +
-             std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()) + "_" +
-             std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using io::testing::TempDir;
 
 const std::string kDrive = std::string(TANDEM_SOURCE_DIR) + "/data/drive_0708/imu.csv";
 

@@ -6,14 +6,13 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "../io/io_test_support.h"
 #include "tandem/core/units.h"
 #include "tandem/io/config.h"
 #include "tandem/sim/calibration_logs.h"
@@ -24,26 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 namespace u = units;
 
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() /
-            ("tandem_calib_test_" +
-             std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()) + "_" +
-             std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string dir() const { return path_.string(); }
-
- private:
-  fs::path path_;
-};
+using testing::readAll;
+using testing::TempDir;
 
 struct AllanRun {
   calib::AllanCurves curves;
@@ -72,17 +53,10 @@ CalibSource source() {
   return s;
 }
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST(CalibIo, AllanNoiseBlockLoadsAsARunConfigWithTheSameSiValues) {
   const TempDir dir;
   const AllanRun run = allanRun();
-  ASSERT_TRUE(writeAllanReport(dir.dir(), source(), run.curves, run.fit).ok());
+  ASSERT_TRUE(writeAllanReport(dir.path().string(), source(), run.curves, run.fit).ok());
   // Paste the imu.noise block into a run config.
   const YAML::Node report = YAML::LoadFile(dir.file("allan.yaml"));
   YAML::Emitter config;
@@ -109,7 +83,7 @@ TEST(CalibIo, AllanNoiseBlockLoadsAsARunConfigWithTheSameSiValues) {
 TEST(CalibIo, AllanYamlHoldsTheDatasheetFiguresAndTheCurves) {
   const TempDir dir;
   const AllanRun run = allanRun();
-  ASSERT_TRUE(writeAllanReport(dir.dir(), source(), run.curves, run.fit).ok());
+  ASSERT_TRUE(writeAllanReport(dir.path().string(), source(), run.curves, run.fit).ok());
   const YAML::Node y = YAML::LoadFile(dir.file("allan.yaml"));
   for (const char* key :
        {"arw_deg_sqrt_h", "vrw_m_s_sqrt_h", "gyro_bias_instability_deg_h",
@@ -137,12 +111,12 @@ TEST(CalibIo, AllanYamlHoldsTheDatasheetFiguresAndTheCurves) {
   EXPECT_TRUE(y["fits"]["gyro_x"]["white"]["tau_s"].IsSequence());
   EXPECT_GT(y["fits"]["accel_z"]["notes"].size(), 0u);
   // Curves: a header with units, one row per tau, bands around the deviation.
-  const std::string csv = readText(dir.file("allan_gyro.csv"));
+  const std::string csv = readAll(dir.file("allan_gyro.csv"));
   EXPECT_EQ(csv.rfind("tau_s,clusters,rel_error,x_deg_h,y_deg_h,z_deg_h,x_lo_deg_h,x_hi_deg_h", 0),
             0u);
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')),
             run.curves.points.size() + 1);
-  EXPECT_NE(readText(dir.file("allan_accel.csv")).find("x_m_s2"), std::string::npos);
+  EXPECT_NE(readAll(dir.file("allan_accel.csv")).find("x_m_s2"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir.file("allan.yaml.tmp")));
 }
 
@@ -150,11 +124,11 @@ TEST(CalibIo, NonFiniteValuesAreRefusedAndNothingIsWritten) {
   const TempDir dir;
   AllanRun run = allanRun();
   run.fit.gyro[1].random_walk.value = std::numeric_limits<double>::quiet_NaN();
-  const Status s = writeAllanReport(dir.dir(), source(), run.curves, run.fit);
+  const Status s = writeAllanReport(dir.path().string(), source(), run.curves, run.fit);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.error().message.find("non-finite value for gyro_rrw_deg_h_sqrt_h"),
             std::string::npos);
-  EXPECT_TRUE(fs::is_empty(dir.dir()));
+  EXPECT_TRUE(fs::is_empty(dir.path().string()));
 }
 
 TEST(CalibIo, RateTableAndMultiPositionInitialBlocksLoadAsARunConfig) {
@@ -202,7 +176,7 @@ TEST(CalibIo, RateTableAndMultiPositionInitialBlocksLoadAsARunConfig) {
 TEST(CalibIo, MultiPositionPriorsFromTheAllanDriftLoadAsARunConfig) {
   const TempDir dir;
   const AllanRun run = allanRun();
-  ASSERT_TRUE(writeAllanReport(dir.dir(), source(), run.curves, run.fit).ok());
+  ASSERT_TRUE(writeAllanReport(dir.path().string(), source(), run.curves, run.fit).ok());
   const Result<InRunInstability> in_run = readAllanInstability(dir.file("allan.yaml"));
   ASSERT_TRUE(in_run.ok()) << in_run.error().message;
   for (int a = 0; a < 3; ++a) {

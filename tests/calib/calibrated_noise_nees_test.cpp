@@ -100,8 +100,8 @@ struct Calibrated {
   double test_span_s = 0.0;  // log start to the end of the last position
 };
 
-Calibrated calibrateUnit(const SimTempDir& dir, const SimTempDir& static_dir,
-                         const SimTempDir& six_dir) {
+Calibrated calibrateUnit(const TempDir& dir, const TempDir& static_dir,
+                         const TempDir& six_dir) {
   Calibrated c;
   const std::string head = "seed: 61\nsite: {lat_deg: 30.53, h_m: 25.0}\n" + unitImuSection();
   const SimCalibRun allan = simThenCalib(
@@ -176,7 +176,7 @@ YAML::Node understated(const Calibrated& c, double factor) {
 
 // The run config as a user would paste it, read by io::loadRunConfig. With
 // `initial_errors` multi_position.yaml's `initial` block is the filter's initial estimate.
-io::RunConfig runConfig(const SimTempDir& dir, const std::string& name, const YAML::Node& noise,
+io::RunConfig runConfig(const TempDir& dir, const std::string& name, const YAML::Node& noise,
                         const Calibrated& c, bool initial_errors) {
   YAML::Node root;
   root["imu"]["file"] = "imu.txt";
@@ -291,7 +291,7 @@ Verdict judge(const Variant& v, double lo, double hi) {
 }
 
 TEST(CalibratedNoiseNees, CalibratedNoiseGivesAConsistentFilter) {
-  const SimTempDir dir, static_dir, six_dir;
+  const TempDir dir, static_dir, six_dir;
   const Calibrated c = calibrateUnit(dir, static_dir, six_dir);
   ASSERT_TRUE(c.noise.IsMap() && c.initial.IsMap() && c.drift.IsMap());
   ASSERT_TRUE(c.noise["gyro_bias_initial_std_deg_h"].IsDefined()) << "multi-position --allan";

@@ -10,7 +10,7 @@ namespace tandem::testing {
 namespace {
 
 TEST(SimCalibSlow, StaticHourAllan) {
-  const SimTempDir dir;
+  const TempDir dir;
   const SimCalibRun run = simThenCalib(
       dir, std::string(TANDEM_SOURCE_DIR) + "/data/scenarios/calib_static_1h.yaml", "allan.yaml",
       " --no-plot");

@@ -5,53 +5,25 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
-#include <atomic>
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "../io/io_test_support.h"
+
 namespace tandem::testing {
 
-class SimTempDir {
- public:
-  SimTempDir() {
-    static std::atomic<int> counter{0};
-    path_ = std::filesystem::temp_directory_path() /
-            ("tandem_sim_calib_" +
-             std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()) + "_" +
-             std::to_string(counter++));
-    std::filesystem::create_directories(path_);
-  }
-  ~SimTempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(file(name)) << text;
-    return file(name);
-  }
-
- private:
-  std::filesystem::path path_;
-};
-
-inline std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using io::testing::readAll;
+using io::testing::TempDir;
 
 // Runs `tandem ARGS` (the executable under test); its exit code, output in `out`.
 inline int runTandem(const std::string& args, const std::string& out_file, std::string& out) {
   const std::string command =
       std::string("'") + TANDEM_EXECUTABLE + "' " + args + " > '" + out_file + "' 2>&1";
   const int status = std::system(command.c_str());
-  out = readText(out_file);
+  out = readAll(out_file);
   return status;
 }
 
@@ -64,7 +36,7 @@ struct SimCalibRun {
 // tandem sim SCENARIO --out DIR/sim, then the printed `tandem calib ...` line;
 // `report` names the calib output (allan.yaml, rate_table.yaml, multi_position.yaml).
 // `extra` is appended to the calib line (e.g. --no-plot for allan).
-inline SimCalibRun simThenCalib(const SimTempDir& dir, const std::string& scenario,
+inline SimCalibRun simThenCalib(const TempDir& dir, const std::string& scenario,
                                 const std::string& report, const std::string& extra = "") {
   SimCalibRun run;
   std::string out;

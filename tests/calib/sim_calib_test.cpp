@@ -39,7 +39,7 @@ void expectWhiteNoiseWithin10Percent(const SimCalibRun& run, const char* label) 
 }
 
 TEST(SimCalib, StaticLogAllanRecoversWhiteNoise) {
-  const SimTempDir dir;
+  const TempDir dir;
   const SimCalibRun run =
       simThenCalib(dir, dir.write("static.yaml", kStatic10Min), "allan.yaml", " --no-plot");
   ASSERT_TRUE(run.report.IsDefined());
@@ -48,7 +48,7 @@ TEST(SimCalib, StaticLogAllanRecoversWhiteNoise) {
 }
 
 TEST(SimCalib, ThreeAxisRateTableRecoversScaleAndMisalignment) {
-  const SimTempDir dir;
+  const TempDir dir;
   const SimCalibRun run = simThenCalib(dir, kScenarios + "calib_rate_table.yaml", "rate_table.yaml");
   ASSERT_TRUE(run.report.IsDefined());
   EXPECT_NE(run.calib_line.find("--axis x,y,z --table-axis down --lat-deg 45"), std::string::npos);
@@ -81,7 +81,7 @@ TEST(SimCalib, ThreeAxisRateTableRecoversScaleAndMisalignment) {
 }
 
 TEST(SimCalib, SixPositionRecoversAccelBiasAndScale) {
-  const SimTempDir dir;
+  const TempDir dir;
   const SimCalibRun run =
       simThenCalib(dir, kScenarios + "calib_six_position.yaml", "multi_position.yaml");
   ASSERT_TRUE(run.report.IsDefined());
@@ -104,7 +104,7 @@ TEST(SimCalib, SixPositionRecoversAccelBiasAndScale) {
 }
 
 TEST(SimCalib, BadScenarioIsAFileLineError) {
-  const SimTempDir dir;
+  const TempDir dir;
   const std::string path =
       dir.write("bad.yaml", "kind: static\nstatic: {duration_s: 600, rpy: [0, 0, 0]}\n");
   std::string out;
