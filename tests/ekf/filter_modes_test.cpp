@@ -132,7 +132,7 @@ TEST(Measurements, ZeroRateUpdatesMakeTheVerticalGyroBiasObservableAtStandstill)
     EkfOptions opt = driveOptions(imu::ImuGrade::kAutomotive, EkfOptions::Mode::kFeedback, true, kLever);
     opt.zupt = zupt;
     Ekf filter(testing::perturbedStart(o.truth.front(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()),
-               initialP(opt.noise), opt);
+               initialCovariance(opt.noise), opt);
     BiasAt probe;
     probe.at = o.truth.front().t.plusSeconds(9.0);
     const FilterRunSummary summary = runFilter(o.imu_measured, o.gnss, filter, probe);

@@ -35,10 +35,7 @@ struct RunResult {
   FilterRunSummary summary;
 };
 
-inline StateMatrix initialP(const imu::ImuNoise& n) {
-  return initialCovariance(Eigen::Vector3d(0.1, 0.1, 0.2), Eigen::Vector3d::Constant(0.05),
-                           Eigen::Vector3d(0.2, 0.2, 1.0) * units::kDegToRad, n);
-}
+using testing::initialCovariance;
 
 inline EkfOptions driveOptions(imu::ImuGrade grade, EkfOptions::Mode mode, bool use_velocity,
                                const Eigen::Vector3d& lever) {
@@ -54,7 +51,7 @@ inline RunResult runDrive(const sim::SimOutput& sim, const EkfOptions& o, bool w
   const EkfOptions::Mode mode = o.mode;
   const FilterState start = testing::perturbedStart(sim.truth.front(), Eigen::Vector3d(0.05, -0.05, 0.1),
                                                     Eigen::Vector3d(0.1, -0.1, 0.5) * units::kDegToRad);
-  Ekf filter(start, initialP(o.noise), o);
+  Ekf filter(start, initialCovariance(o.noise), o);
   Collected collected;
   RunResult r;
   if (with_rts) {

@@ -80,7 +80,7 @@ TEST(MonteCarlo, NeesAndNisInsideChiSquareBounds) {
     opt.noise.gyro_bias_initial_std.reset();
     opt.noise.accel_bias_initial_std.reset();
     // Start from the truth perturbed by a draw from the initial covariance.
-    const StateMatrix P0 = initialP(opt.noise);
+    const StateMatrix P0 = initialCovariance(opt.noise);
     std::mt19937_64 rng(77 + run);
     std::normal_distribution<double> normal(0.0, 1.0);
     Eigen::Matrix<double, kNavDim, 1> d;

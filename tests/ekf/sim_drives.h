@@ -62,6 +62,12 @@ inline sim::Scenario drive120(imu::ImuGrade grade, std::uint64_t seed) {
   return s;
 }
 
+// The drive tests' prior: 0.1/0.1/0.2 m, 0.05 m/s, 0.2/0.2/1 deg, and the sensors' prior std.
+inline ekf::StateMatrix initialCovariance(const imu::ImuNoise& noise) {
+  return ekf::initialCovariance(Eigen::Vector3d(0.1, 0.1, 0.2), Eigen::Vector3d::Constant(0.05),
+                                Eigen::Vector3d(0.2, 0.2, 1.0) * units::kDegToRad, noise);
+}
+
 // Filter start: the truth perturbed by its initial std (deterministic offsets).
 inline ekf::FilterState perturbedStart(const NavState& truth, const Eigen::Vector3d& pos_off,
                                        const Eigen::Vector3d& att_off) {

@@ -3,11 +3,10 @@
 // the filter + RTS run on them, and the outage metric. No GoogleTest here: the
 // benchmarks (bench/smoother) use it without the test framework.
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "../ekf/sim_drives.h"
-#include <optional>
-
 #include "tandem/ekf/filter_run.h"
 #include "tandem/ekf/rts.h"
 #include "tandem/eval/trajectory_error.h"
@@ -16,11 +15,6 @@
 namespace tandem::testing {
 
 using NavVariance = Eigen::Matrix<double, ekf::kNavDim, 1>;
-
-inline ekf::StateMatrix initialCovariance(const imu::ImuNoise& n) {
-  return ekf::initialCovariance(Eigen::Vector3d(0.1, 0.1, 0.2), Eigen::Vector3d::Constant(0.05),
-                           Eigen::Vector3d(0.2, 0.2, 1.0) * units::kDegToRad, n);
-}
 
 inline ekf::FilterState driveStart(const sim::SimOutput& sim) {
   return perturbedStart(sim.truth.front(), Eigen::Vector3d(0.05, -0.05, 0.1),
