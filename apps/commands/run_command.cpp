@@ -139,12 +139,17 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
 #if TANDEM_HAVE_SMOOTHER
   SmootherOutputs smoother_outputs;
 #endif
+  std::vector<std::string> trajectories;  // every estimate's CSV, once (for --nav)
+  const auto keep = [&trajectories](const std::string& p) {
+    if (std::find(trajectories.begin(), trajectories.end(), p) == trajectories.end()) trajectories.push_back(p);
+  };
   for (const std::string& name : estimators) {
     auto path = outputPath(out_dir, name + ".csv", input_files);
     if (!path) {
       err << "tandem run: " << path.error().message << "\n";
       return 1;
     }
+    keep(path.value());
     if (name == "ekf") {
       filter_outputs.ekf_path = path.value();
       auto nis_path = outputPath(out_dir, "ekf_innovations.csv", input_files);
@@ -161,6 +166,7 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
         return 1;
       }
       smoother_outputs.window_rt_path = rt_path.value();
+      keep(rt_path.value());
     }
     if (name == "window_rt") smoother_outputs.window_rt_path = path.value();
     if (name == "batch") smoother_outputs.batch_path = path.value();
@@ -198,15 +204,7 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
   }
 #endif
   if (options.nav) {
-    std::vector<std::string> written = {filter_outputs.ekf_path, filter_outputs.rts_path};
-#if TANDEM_HAVE_SMOOTHER
-    written.insert(written.end(), {so.window_path, so.window_rt_path, so.batch_path});
-#endif
-    if (std::find(estimators.begin(), estimators.end(), "ins") != estimators.end()) {
-      written.push_back((std::filesystem::path(out_dir) / "ins.csv").string());
-    }
-    for (const std::string& csv : written) {
-      if (csv.empty()) continue;
+    for (const std::string& csv : trajectories) {
       Status st = writeNavCopy(csv, options.gps_week, input_files, out);
       if (!st) {
         err << "tandem run: " << st.error().message << "\n";
