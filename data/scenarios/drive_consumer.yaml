@@ -5,7 +5,7 @@ name: drive_consumer
 seed: 2024
 start_time_s: 100000.0          # GPS s of week of the initial state
 initial: {lat_deg: 30.5, lon_deg: 114.3, h_m: 20.0, yaw_deg: 0.0, speed_m_s: 0.0}
-imu: {rate_hz: 200, grade: consumer}
+imu: {rate_hz: 200, grade: legacy_consumer}
 gnss:
   rate_hz: 5
   lever_arm_m: [0.20, 0.00, -0.80]   # antenna relative to the IMU, body FRD

@@ -33,6 +33,8 @@ struct GradeFigures {
 GradeFigures figures(ImuGrade grade) {
   switch (grade) {
     case ImuGrade::kConsumer:
+      return {0.30, 0.14, 1080.0, 15000.0, 10.0, 100.0, 300.0, 8.0, 7.0, 5000.0, 5000.0, 0.5};
+    case ImuGrade::kLegacyConsumer:
       return {3.0, 0.12, 1800.0, 50000.0, 200.0, 2000.0, 300.0, 60.0, 20.0, 5000.0, 5000.0, 0.5};
     case ImuGrade::kAutomotive:
       return {0.15, 0.037, 50.0, 5000.0, 2.0, 30.0, 1000.0, 2.0, 2.0, 1000.0, 1000.0, 0.05};
@@ -48,6 +50,7 @@ constexpr double kEstimatorCorrTime = 36000.0;  // [s]: 10 h
 
 std::optional<ImuGrade> gradeFromString(const std::string& name) {
   if (name == "consumer" || name == "mems_consumer") return ImuGrade::kConsumer;
+  if (name == "legacy_consumer") return ImuGrade::kLegacyConsumer;
   if (name == "automotive" || name == "industrial" || name == "mems") return ImuGrade::kAutomotive;
   if (name == "tactical") return ImuGrade::kTactical;
   return std::nullopt;
@@ -56,6 +59,7 @@ std::optional<ImuGrade> gradeFromString(const std::string& name) {
 const char* gradeName(ImuGrade grade) {
   switch (grade) {
     case ImuGrade::kConsumer: return "consumer";
+    case ImuGrade::kLegacyConsumer: return "legacy_consumer";
     case ImuGrade::kAutomotive: return "automotive";
     case ImuGrade::kTactical: return "tactical";
   }

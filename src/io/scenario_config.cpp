@@ -134,7 +134,7 @@ std::string fileStem(const std::string& path) {
   return dot == std::string::npos ? name : name.substr(0, dot);
 }
 
-// grade: none | consumer | automotive | tactical sets a preset; any error key
+// grade: none | consumer | automotive | tactical | legacy_consumer sets a preset; any error key
 // overrides one figure of it (or of an all-zero model with grade none).
 void readScenarioImu(const YAML::Node& n, YamlFields& f, ScenarioImu& out) {
   const std::string sec = "imu";
@@ -148,9 +148,9 @@ void readScenarioImu(const YAML::Node& n, YamlFields& f, ScenarioImu& out) {
   if (f.text(n, sec, "grade", Need::kOptional, grade) && grade != "none") {
     const std::optional<imu::ImuGrade> g = imu::gradeFromString(grade);
     if (!g) {
-      f.fail(
-          n["grade"],
-          "imu.grade: expected one of none, consumer, automotive, tactical, found '" + grade + "'");
+      f.fail(n["grade"],
+             "imu.grade: expected one of none, consumer, automotive, tactical, legacy_consumer, found '" +
+                 grade + "'");
       return;
     }
     out.grade = g;

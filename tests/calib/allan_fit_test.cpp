@@ -87,7 +87,7 @@ TEST(AllanFit, TheTopOfABumpIsNotAFlatMinimum) {
 }
 
 // The estimators' bias model: white noise + Gauss-Markov (sigma, T) read back
-// from its exact curve, and from a simulated 4 h log of the consumer preset's
+// from its exact curve, and from a simulated 4 h log of the legacy_consumer preset's
 // Gauss-Markov bias (48 correlation times: sigma to ~15 %, one realisation).
 TEST(AllanFit, GaussMarkovBiasIsIdentifiedFromItsPeak) {
   const double n = 3.0 * u::kDegPerSqrtHourToRadPerSqrtSec, q = 200.0 * u::kDegPerHourToRadPerSec;
@@ -170,7 +170,7 @@ double worst(const std::array<AxisAllanFit, 3>& fits,
 const TermFit& whiteOf(const AxisAllanFit& f) { return f.white; }
 const TermFit& flatOf(const AxisAllanFit& f) { return f.bias_instability; }
 
-// The default-suite figure: a 1 h log of a consumer-grade part (ARW 3 deg/sqrt(h),
+// The default-suite figure: a 1 h log of a legacy consumer-grade part (ARW 3 deg/sqrt(h),
 // VRW 0.12 m/s/sqrt(h), bias instability 200 deg/h and 2000 ug as flicker).
 TEST(AllanFit, OneHourConsumerLogGivesArwVrwWithinTenAndBiasInstabilityWithinThirtyPercent) {
   const StaticCase c{3600.0, 100.0, 3.0, 0.12, 200.0, 2000.0};

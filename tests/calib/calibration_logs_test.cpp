@@ -105,7 +105,7 @@ TEST(CalibrationLogs, FlickerBankIsFlatAtTheBiasInstabilityFloor) {
 TEST(CalibrationLogs, SameSeedSameLogOtherSeedOtherLog) {
   StaticLogOptions o;
   o.duration_s = 5.0;
-  o.common.errors.model = imu::errorModelPreset(imu::ImuGrade::kConsumer);
+  o.common.errors.model = imu::errorModelPreset(imu::ImuGrade::kLegacyConsumer);
   o.common.errors.flicker.gyro.setConstant(1e-4);
   const CalibrationLog a = staticLog(o), b = staticLog(o);
   o.common.errors.seed = 2;

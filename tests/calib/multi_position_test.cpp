@@ -40,7 +40,7 @@ sim::MultiPositionLogOptions positionOptions(Noise noise, std::uint64_t seed) {
   o.common.errors.seed = seed;
   imu::ImuErrorModel& m = o.common.errors.model;
   if (noise == Noise::kConsumerWhite || noise == Noise::kConsumerFull) {
-    m = imu::errorModelPreset(imu::ImuGrade::kConsumer);
+    m = imu::errorModelPreset(imu::ImuGrade::kLegacyConsumer);
   } else if (noise == Noise::kAutomotiveFull) {
     m = imu::errorModelPreset(imu::ImuGrade::kAutomotive);
   }

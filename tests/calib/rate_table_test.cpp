@@ -29,7 +29,7 @@ Eigen::Matrix3d misalignment() {
   return m;
 }
 
-// kConsumerWhite: the consumer preset's white noise and random walks;
+// kConsumerWhite: the legacy_consumer preset's white noise and random walks;
 // kConsumerFull: also its 200 deg/h Gauss-Markov bias instability (T = 300 s).
 enum class Noise { kNone, kConsumerWhite, kConsumerFull };
 
@@ -43,7 +43,7 @@ sim::RateTableLogOptions tableOptions(const std::vector<int>& axes, Noise noise,
   o.common.errors.seed = seed;
   imu::ImuErrorModel& m = o.common.errors.model;
   if (noise != Noise::kNone) {
-    m = imu::errorModelPreset(imu::ImuGrade::kConsumer);  // ARW 3 deg/sqrt(h), GM 200 deg/h, ...
+    m = imu::errorModelPreset(imu::ImuGrade::kLegacyConsumer);  // ARW 3 deg/sqrt(h), GM 200 deg/h, ...
     if (noise == Noise::kConsumerWhite) {
       m.gyro_gm_std.setZero();
       m.accel_gm_std.setZero();

@@ -58,16 +58,16 @@ TEST(Modes, FeedbackAndFeedforwardAgreeOnAShortDrive) {
 }
 
 TEST(Modes, FeedforwardBreaksDownWhenTheErrorsGrow) {
-  // A consumer IMU for 600 s: the unaided mechanization drifts by kilometres and
+  // A legacy_consumer IMU for 600 s: the unaided mechanization drifts by kilometres and
   // the linearization about it fails; the feedback filter stays linear.
-  const sim::SimOutput o = simulateOrDie(drive600(imu::ImuGrade::kConsumer, 22, false));
+  const sim::SimOutput o = simulateOrDie(drive600(imu::ImuGrade::kLegacyConsumer, 22, false));
   const RunResult fb =
-      runDrive(o, driveOptions(imu::ImuGrade::kConsumer, EkfOptions::Mode::kFeedback, true, kLever), false);
+      runDrive(o, driveOptions(imu::ImuGrade::kLegacyConsumer, EkfOptions::Mode::kFeedback, true, kLever), false);
   const RunResult ff =
-      runDrive(o, driveOptions(imu::ImuGrade::kConsumer, EkfOptions::Mode::kFeedforward, true, kLever), false);
+      runDrive(o, driveOptions(imu::ImuGrade::kLegacyConsumer, EkfOptions::Mode::kFeedforward, true, kLever), false);
   const double rms_fb = horizontalRms(fb.ekf_states, o.truth);
   const double rms_ff = horizontalRms(ff.ekf_states, o.truth);
-  std::printf("600 s consumer drive: horizontal RMS feedback %.3f m, feed-forward %.3f m; rejected epochs %zu / %zu\n",
+  std::printf("600 s legacy_consumer drive: horizontal RMS feedback %.3f m, feed-forward %.3f m; rejected epochs %zu / %zu\n",
               rms_fb, rms_ff, fb.summary.stats.rejected, ff.summary.stats.rejected);
   EXPECT_GT(rms_ff, 3.0 * rms_fb);
 }

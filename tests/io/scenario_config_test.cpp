@@ -141,8 +141,8 @@ TEST(ScenarioConfig, ErrorsNameFileLineAndWhatWasExpected) {
   expectError("not_a_segment.yaml", "  - {type: stop, duration_s: 8}", "  - stop",
               ":22: segments[5]: expected a map like {type: cruise, duration_s: 10}");
   expectError("bad_grade.yaml", "grade: tactical", "grade: navigation",
-              ":7: imu.grade: expected one of none, consumer, automotive, tactical, found "
-              "'navigation'");
+              ":7: imu.grade: expected one of none, consumer, automotive, tactical, legacy_consumer, "
+              "found 'navigation'");
   expectError("bad_bool.yaml", "velocity: false", "velocity: maybe",
               ":12: gnss.velocity: expected true or false, found 'maybe'");
   expectError("missing_speed.yaml", "{type: accelerate, duration_s: 10, speed_m_s: 15}",

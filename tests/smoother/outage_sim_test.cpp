@@ -1,5 +1,5 @@
-// The smoothers on the filter's simulated 600 s drives (three grades, two 60 s
-// outages): per-outage maximum horizontal error for ekf, rts, window,
+// The smoothers on the filter's simulated 600 s drives (three grades and the legacy_consumer
+// stress case, two 60 s outages): per-outage maximum horizontal error for ekf, rts, window,
 // window_rt and batch, with GNSS position and velocity and with position only.
 #include <gtest/gtest.h>
 
@@ -94,7 +94,8 @@ INSTANTIATE_TEST_SUITE_P(Grades, OutageDrive,
                                            Case{imu::ImuGrade::kConsumer, true},
                                            Case{imu::ImuGrade::kTactical, false},
                                            Case{imu::ImuGrade::kAutomotive, false},
-                                           Case{imu::ImuGrade::kConsumer, false}),
+                                           Case{imu::ImuGrade::kConsumer, false},
+                                           Case{imu::ImuGrade::kLegacyConsumer, false}),
                          [](const auto& info) {
                            return std::string(imu::gradeName(info.param.grade)) +
                                   (info.param.use_velocity ? "_pos_vel" : "_pos_only");

@@ -62,14 +62,15 @@ struct ImuErrorModel {
   std::optional<Eigen::Matrix3d> accel_misalignment;  // [-]
 };
 
-enum class ImuGrade { kConsumer, kAutomotive, kTactical };
+enum class ImuGrade { kConsumer, kAutomotive, kTactical, kLegacyConsumer };
 
-// Parses "consumer" | "automotive" | "tactical" (also "mems", "industrial").
+// Parses "consumer" | "automotive" | "tactical" | "legacy_consumer" (also "mems", "industrial").
 std::optional<ImuGrade> gradeFromString(const std::string& name);
 const char* gradeName(ImuGrade grade);
 
-// Grade presets. consumer: ADXL202E-era MEMS; automotive: ADIS16465 class;
-// tactical: LN-200 class. Figures and sources in docs/imu-grades.md.
+// Grade presets. consumer: a current consumer MEMS (MPU-6000 / ICM-20602 class, the class of the
+// IMU in data/drive_0708); automotive: ADIS16465 class; tactical: LN-200 class; legacy_consumer:
+// an ADXL202E-era part (a stress case). Figures and sources in docs/imu-grades.md.
 ImuErrorModel errorModelPreset(ImuGrade grade);
 // The estimator noise model that matches an error model (docs/ekf.md#sensor-error-model): white
 // noise as is; the bias's prior std from the turn-on bias and the instability together, its in-run
