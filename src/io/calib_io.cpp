@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "calib_yaml.h"
@@ -58,9 +59,13 @@ Status writeRateTableReport(const std::string& path, const CalibSource& src,
   y.put("earth_rate_removed", r.earth_rate_removed);
   y.out << YAML::Key << "axes" << YAML::Value << YAML::BeginMap;
   Eigen::Vector3d bias = Eigen::Vector3d::Zero(), scale = Eigen::Vector3d::Zero();
+  Eigen::Vector3d scale_std = Eigen::Vector3d::Zero();
+  std::array<bool, 3> tested{};
   for (const calib::AxisRateFit& f : r.axes) {
     bias[f.axis] = f.bias;
     scale[f.axis] = f.scale;
+    scale_std[f.axis] = f.scale_std;
+    tested[static_cast<std::size_t>(f.axis)] = true;
     y.out << YAML::Key << kAxes[f.axis] << YAML::Value << YAML::BeginMap;
     y.num("scale_ppm", f.scale, u::kPpm);
     y.num("scale_std_ppm", f.scale_std, u::kPpm);
@@ -105,7 +110,21 @@ Status writeRateTableReport(const std::string& path, const CalibSource& src,
   y.vec("gyro_bias_deg_h", bias, u::kDegPerHourToRadPerSec, 8);
   y.vec("gyro_scale_ppm", scale, u::kPpm, 8);
   y.out << YAML::EndMap;
-  y.notes(r.notes);
+  std::vector<std::string> notes = r.notes;
+  if (tested[0] && tested[1] && tested[2]) {
+    // The scale factors are constants (docs/ekf.md#sensor-error-model): prior = the calibration's
+    // 1-sigma, drift a tenth of it, as imu::noiseFromErrorModel does for a known scale factor.
+    y.out << YAML::Comment("run config imu.noise: the prior of the initial gyro scale factors");
+    y.out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap;
+    y.out << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
+    y.vec("gyro_scale_initial_std_ppm", scale_std, u::kPpm, 8);
+    y.vec("gyro_scale_std_ppm", imu::kScaleDriftFraction * scale_std, u::kPpm, 8);
+    y.out << YAML::EndMap << YAML::EndMap;
+  } else {
+    notes.push_back("imu.noise not written: the gyro scale prior needs all three axes on the table "
+                    "(--axis x,y,z)");
+  }
+  y.notes(notes);
   y.out << YAML::EndMap;
   std::optional<detail::AtomicTextFile> file;
   if (Status s = finish(y, path, file); !s) return s;

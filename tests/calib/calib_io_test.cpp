@@ -45,6 +45,16 @@ AllanRun allanRun() {
   return run;
 }
 
+// A run config made of `root` plus an IMU file entry, written to dir and loaded back.
+Result<RunConfig> loadAsRunConfig(const TempDir& dir, YAML::Node root) {
+  root["imu"]["file"] = "imu.txt";
+  root["imu"]["rate_hz"] = 50;
+  YAML::Emitter config;
+  config << root;
+  std::ofstream(dir.file("config.yaml")) << config.c_str() << "\n";
+  return loadRunConfig(dir.file("config.yaml"));
+}
+
 CalibSource source() {
   CalibSource s;
   s.file = "static.txt";
@@ -169,6 +179,39 @@ TEST(CalibIo, RateTableAndMultiPositionInitialBlocksLoadAsARunConfig) {
   EXPECT_EQ(init.gyro_bias.x(), 0.0);
   EXPECT_NEAR((init.accel_bias - mp.accel_bias).norm(), 0.0, 1e-9);
   EXPECT_NEAR((init.accel_scale - mp.accel_scale).norm(), 0.0, 1e-12);
+  // One axis on the table: no gyro scale prior, and a note says why.
+  EXPECT_FALSE(r["imu"]);
+  EXPECT_NE(r["notes"][0].as<std::string>().find("imu.noise not written"), std::string::npos);
+}
+
+// All three axes on the table: rate_table.yaml's imu.noise holds the gyro scale prior (the fit's
+// 1-sigma, drift a tenth of it) and loads as a run config.
+TEST(CalibIo, ThreeAxisRateTableWritesTheGyroScalePrior) {
+  const TempDir dir;
+  calib::RateTableResult rate;
+  for (int a = 0; a < 3; ++a) {
+    calib::AxisRateFit f;
+    f.axis = a;
+    f.scale = 1e-3 * (a + 1);
+    f.scale_std = 1e-6 * (a + 2);
+    rate.axes.push_back(f);
+  }
+  ASSERT_TRUE(writeRateTableReport(dir.file("rate_table.yaml"), source(), rate,
+                                   calib::TableAxisDirection::kUp)
+                  .ok());
+  const YAML::Node r = YAML::LoadFile(dir.file("rate_table.yaml"));
+  YAML::Node root;
+  root["imu"]["noise"] = r["imu"]["noise"];
+  root["initial"]["gyro_scale_ppm"] = r["initial"]["gyro_scale_ppm"];
+  const Result<RunConfig> loaded = loadAsRunConfig(dir, root);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  const imu::ImuNoise& n = loaded.value().imu.noise;
+  ASSERT_TRUE(n.gyro_scale_initial_std);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR((*n.gyro_scale_initial_std)[a], 1e-6 * (a + 2), 1e-13) << a;
+    EXPECT_NEAR(n.gyro_scale_std[a], 1e-7 * (a + 2), 1e-14) << a;
+    EXPECT_NEAR(loaded.value().initial.gyro_scale[a], 1e-3 * (a + 1), 1e-12) << a;
+  }
 }
 
 // multi-position --allan: the drift read back from allan.yaml, and multi_position.yaml's imu.noise
@@ -200,13 +243,8 @@ TEST(CalibIo, MultiPositionPriorsFromTheAllanDriftLoadAsARunConfig) {
   ASSERT_TRUE(writeMultiPositionReport(dir.file("mp.yaml"), source(), mp, drift).ok());
   const YAML::Node m = YAML::LoadFile(dir.file("mp.yaml"));
   YAML::Node root;
-  root["imu"]["file"] = "imu.txt";
-  root["imu"]["rate_hz"] = 50;
   root["imu"]["noise"] = m["imu"]["noise"];
-  YAML::Emitter config;
-  config << root;
-  std::ofstream(dir.file("config.yaml")) << config.c_str() << "\n";
-  const Result<RunConfig> loaded = loadRunConfig(dir.file("config.yaml"));
+  const Result<RunConfig> loaded = loadAsRunConfig(dir, root);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   const imu::ImuNoise& n = loaded.value().imu.noise;
   ASSERT_TRUE(n.gyro_bias_initial_std && n.accel_bias_initial_std && n.accel_scale_initial_std);

@@ -62,6 +62,8 @@ TEST(SimCalib, ThreeAxisRateTableRecoversScaleAndMisalignment) {
                 "xyz"[a], scale, truth, scale - truth, sigma);
     EXPECT_LE(std::abs(scale - truth), 100.0);
     EXPECT_LE(std::abs(scale - truth), 3.0 * sigma);
+    // The run config's prior of the scale factor is the stated 1-sigma.
+    EXPECT_NEAR(at(run.report["imu"]["noise"]["gyro_scale_initial_std_ppm"], a), sigma, 1e-3 * sigma);
   }
   EXPECT_TRUE(run.report["misalignment_complete"].as<bool>());
   double worst = 0.0, worst_sigmas = 0.0;
