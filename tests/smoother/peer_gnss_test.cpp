@@ -7,6 +7,7 @@
 // horizontal error for ekf, rts, window, window_rt and batch over 5 seeds.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,7 +21,6 @@ namespace tandem::smoother {
 namespace {
 
 using testing::horizontalRmsOutside;
-using testing::maxHorizontalIn;
 
 // GNSS position noise per axis [m] (north, east, down); TANDEM_PEER_GNSS_STD_M
 // overrides the horizontal value (vertical 2x) for studies.
@@ -45,7 +45,11 @@ TEST_P(PeerGnss, BatchWithThePeersInformation) {
   const char* what = use_velocity ? "pos+vel" : "pos";
   constexpr int kSeeds = 5;
   const std::vector<std::pair<double, double>> outages = {{200.0, 260.0}, {420.0, 480.0}};
-  double ekf_sum = 0.0, rts_sum = 0.0, batch_sum = 0.0, window_sum = 0.0, rt_sum = 0.0, aided_sum = 0.0;
+  constexpr const char* kNames[5] = {"ekf", "rts", "window", "window_rt", "batch"};
+  std::array<double, 5> sum{};       // of the per-seed two-outage RMS [m]
+  std::array<double, 5> nees{};      // horizontal NEES summed over the outage epochs
+  std::size_t nees_epochs = 0;
+  double aided_sum = 0.0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     sim::Scenario sc = testing::drive600(grade, static_cast<std::uint64_t>(seed));
     sc.gnss.pos_std_n = gnssStd();
@@ -54,43 +58,50 @@ TEST_P(PeerGnss, BatchWithThePeersInformation) {
     ASSERT_TRUE(simr.ok());
     const sim::SimOutput& sim = simr.value();
     const SmootherOptions so = testing::smootherOptionsFor(grade, use_velocity);
-    testing::Trajectory ekf_out, rts_out, b, w, wrt;
-    testing::runFilterAndRts(sim, so, &ekf_out, &rts_out);
+    std::array<testing::Trajectory, 5> t;  // in kNames order
+    testing::runFilterAndRts(sim, so, &t[0], &t[1]);
     const BatchResult batch = runBatch(sim.imu_measured, sim.gnss, testing::driveStart(sim),
                                        testing::initialCovariance(so.noise), so);
     EXPECT_TRUE(batch.stats.converged) << "seed " << seed;
-    const auto collect = [](testing::Trajectory& t) {
-      return [&t](const ekf::FilterState& s, const ekf::StateMatrix&) { t.nav.push_back(s.nav); };
+    const auto collect = [](testing::Trajectory& out) {
+      return [&out](const ekf::FilterState& s, const ekf::StateMatrix& P) {
+        out.nav.push_back(s.nav);
+        out.var.push_back(P.diagonal().head<ekf::kNavDim>());
+      };
     };
-    emitBatchOutput(batch, collect(b));
+    emitBatchOutput(batch, collect(t[4]));
     runWindow(sim.imu_measured, sim.gnss, testing::driveStart(sim), testing::initialCovariance(so.noise), so,
-              collect(w), collect(wrt));
-    const auto score = [&](const testing::Trajectory& t) {
-      return rms2(maxHorizontalIn(t.nav, sim, outages[0].first, outages[0].second),
-                  maxHorizontalIn(t.nav, sim, outages[1].first, outages[1].second));
-    };
-    const double e = score(ekf_out), r = score(rts_out), bt = score(b), wl = score(w), rt = score(wrt);
-    const double aided = horizontalRmsOutside(b.nav, sim, outages);
-    std::printf("[%s %s seed %d, GNSS %.2f m] outage RMS of max h error: ekf %.3f rts %.3f window %.3f "
-                "window_rt %.3f batch %.3f m; aided h RMS batch %.3f m\n",
-                imu::gradeName(grade), what, seed, gnssStd().x(), e, r, wl, rt, bt, aided);
-    ekf_sum += e;
-    rts_sum += r;
-    batch_sum += bt;
-    window_sum += wl;
-    rt_sum += rt;
+              collect(t[2]), collect(t[3]));
+    std::printf("[%s %s seed %d, GNSS %.2f m] outage RMS of max h error:", imu::gradeName(grade), what, seed,
+                gnssStd().x());
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const testing::OutageScore a = testing::scoreOutage(t[k], sim, outages[0].first, outages[0].second);
+      const testing::OutageScore b = testing::scoreOutage(t[k], sim, outages[1].first, outages[1].second);
+      const double rms = rms2(a.max_error, b.max_error);
+      sum[k] += rms;
+      nees[k] += a.nees_sum + b.nees_sum;
+      if (k == 0) nees_epochs += a.epochs + b.epochs;
+      std::printf(" %s %.3f", kNames[k], rms);
+    }
+    const double aided = horizontalRmsOutside(t[4].nav, sim, outages);
     aided_sum += aided;
+    std::printf(" m; aided h RMS batch %.3f m\n", aided);
   }
-  std::printf("[%s %s, GNSS %.2f m, %d seeds] mean: ekf %.3f rts %.3f window %.3f window_rt %.3f "
-              "batch %.3f m; aided h RMS batch %.3f m\n",
-              imu::gradeName(grade), what, gnssStd().x(), kSeeds, ekf_sum / kSeeds, rts_sum / kSeeds,
-              window_sum / kSeeds, rt_sum / kSeeds, batch_sum / kSeeds, aided_sum / kSeeds);
+  std::printf("[%s %s, GNSS %.2f m, %d seeds] mean (h NEES in the outages, 2 = consistent):", imu::gradeName(grade),
+              what, gnssStd().x(), kSeeds);
+  for (std::size_t k = 0; k < sum.size(); ++k) {
+    std::printf(" %s %.3f (%.2f)", kNames[k], sum[k] / kSeeds, nees[k] / static_cast<double>(nees_epochs));
+  }
+  std::printf(" m; aided h RMS batch %.3f m\n", aided_sum / kSeeds);
   // The same model and information: batch is rts (to noise), both far below the filter.
-  EXPECT_LT(batch_sum, 1.1 * rts_sum);
-  EXPECT_GT(batch_sum, 0.9 * rts_sum);
-  EXPECT_LT(batch_sum, 0.3 * ekf_sum);
-  EXPECT_LE(window_sum, 1.05 * rt_sum);  // the lagged window no worse than its causal output
-  EXPECT_LT(rt_sum, 1.2 * ekf_sum);      // the causal output as good as the filter's
+  EXPECT_LT(sum[4], 1.1 * sum[1]);
+  EXPECT_GT(sum[4], 0.9 * sum[1]);
+  EXPECT_LT(sum[4], 0.3 * sum[0]);
+  EXPECT_LE(sum[2], 1.05 * sum[3]);  // the lagged window no worse than its causal output
+  EXPECT_LT(sum[3], 1.2 * sum[0]);   // the causal output as good as the filter's
+  // Honest outage uncertainty of the smoothers: horizontal NEES near its 2 (not over-confident).
+  EXPECT_LT(nees[1] / static_cast<double>(nees_epochs), 4.0);
+  EXPECT_LT(nees[4] / static_cast<double>(nees_epochs), 4.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Grades, PeerGnss,

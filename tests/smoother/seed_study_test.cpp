@@ -24,42 +24,13 @@ namespace {
 
 constexpr double kOutages[2][2] = {{200.0, 260.0}, {420.0, 480.0}};
 
-struct OutageScore {
-  double max_error = 0.0;  // [m]
-  double sigma_at_max = 0.0;  // predicted 1-sigma horizontal at that epoch [m]
-  double nees_sum = 0.0;      // horizontal NEES summed over the outage's epochs
-  std::size_t epochs = 0;
-};
-
-OutageScore score(const testing::Trajectory& t, const sim::SimOutput& sim, double t0, double t1) {
-  const auto errors = eval::compareToReference(t.nav, sim.truth).errors;
-  std::map<std::int64_t, std::size_t> at;
-  for (std::size_t k = 0; k < t.nav.size(); ++k) at[t.nav[k].t.ns()] = k;
-  OutageScore s;
-  for (const eval::EpochError& e : errors) {
-    const double ts = secondsBetween(sim.truth.front().t, e.t);
-    if (ts < t0 || ts >= t1) continue;
-    const auto it = at.find(e.t.ns());
-    if (it == at.end()) continue;
-    const testing::NavVariance& v = t.var[it->second];
-    const Eigen::Vector2d dr = e.dr_n.head<2>();
-    s.nees_sum += dr.x() * dr.x() / v[0] + dr.y() * dr.y() / v[1];
-    ++s.epochs;
-    if (dr.norm() > s.max_error) {
-      s.max_error = dr.norm();
-      s.sigma_at_max = std::sqrt(v[0] + v[1]);
-    }
-  }
-  return s;
-}
-
 struct Tally {
   std::vector<double> rms;  // per seed: RMS over the two outages of the max error
   double err2 = 0.0, sigma2 = 0.0, nees = 0.0;
   std::size_t outages = 0, epochs = 0;
-  void add(const OutageScore& a, const OutageScore& b) {
+  void add(const testing::OutageScore& a, const testing::OutageScore& b) {
     rms.push_back(std::sqrt(0.5 * (a.max_error * a.max_error + b.max_error * b.max_error)));
-    for (const OutageScore* s : {&a, &b}) {
+    for (const testing::OutageScore* s : {&a, &b}) {
       err2 += s->max_error * s->max_error;
       sigma2 += s->sigma_at_max * s->sigma_at_max;
       nees += s->nees_sum;
@@ -104,8 +75,8 @@ TEST_P(SeedStudy, BatchIsAtTheModelOptimum) {
     for (auto [tally, traj] : {std::pair<Tally*, const testing::Trajectory*>{&ekf_t, &ekf_out},
                                {&rts_t, &rts_out},
                                {&batch_t, &b}}) {
-      tally->add(score(*traj, sim, kOutages[0][0], kOutages[0][1]),
-                 score(*traj, sim, kOutages[1][0], kOutages[1][1]));
+      tally->add(testing::scoreOutage(*traj, sim, kOutages[0][0], kOutages[0][1]),
+                 testing::scoreOutage(*traj, sim, kOutages[1][0], kOutages[1][1]));
     }
     ratio.push_back(batch_t.rms.back() / rts_t.rms.back());
     std::printf("[%s seed %2d] RMS of outage max h error: ekf %.3f rts %.3f batch %.3f m\n",

@@ -89,4 +89,35 @@ inline double horizontalRmsOutside(const std::vector<NavState>& est, const sim::
   return n > 0 ? std::sqrt(sum / n) : 0.0;
 }
 
+// One outage [t0, t1) s of a trajectory with its variances: the largest horizontal error, the
+// predicted 1-sigma sqrt(P_nn + P_ee) at that epoch and the horizontal NEES summed over the epochs.
+struct OutageScore {
+  double max_error = 0.0;  // [m]
+  double sigma_at_max = 0.0;  // predicted 1-sigma horizontal at that epoch [m]
+  double nees_sum = 0.0;      // horizontal NEES summed over the outage's epochs
+  std::size_t epochs = 0;
+};
+
+inline OutageScore scoreOutage(const Trajectory& t, const sim::SimOutput& sim, double t0, double t1) {
+  const auto errors = eval::compareToReference(t.nav, sim.truth).errors;
+  std::map<std::int64_t, std::size_t> at;
+  for (std::size_t k = 0; k < t.nav.size(); ++k) at[t.nav[k].t.ns()] = k;
+  OutageScore s;
+  for (const eval::EpochError& e : errors) {
+    const double ts = secondsBetween(sim.truth.front().t, e.t);
+    if (ts < t0 || ts >= t1) continue;
+    const auto it = at.find(e.t.ns());
+    if (it == at.end()) continue;
+    const NavVariance& v = t.var[it->second];
+    const Eigen::Vector2d dr = e.dr_n.head<2>();
+    s.nees_sum += dr.x() * dr.x() / v[0] + dr.y() * dr.y() / v[1];
+    ++s.epochs;
+    if (dr.norm() > s.max_error) {
+      s.max_error = dr.norm();
+      s.sigma_at_max = std::sqrt(v[0] + v[1]);
+    }
+  }
+  return s;
+}
+
 }  // namespace tandem::testing
