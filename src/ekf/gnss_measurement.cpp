@@ -48,7 +48,7 @@ Measurement gnssMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b,
   return m;
 }
 
-Measurement nonHolonomicMeasurement(const NavState& nav, double std) {
+Measurement nonHolonomicMeasurement(const NavState& nav, const Eigen::Vector2d& std) {
   Measurement m;
   m.z.setZero(2);
   m.H.setZero(2, kStateDim);
@@ -58,7 +58,7 @@ Measurement nonHolonomicMeasurement(const NavState& nav, double std) {
   m.z = -v_b.tail<2>();
   m.H.block<2, 3>(0, kVel) = R_b_n.bottomRows<2>();
   m.H.block<2, 3>(0, kAtt) = (R_b_n * skew(nav.v_eb_n)).bottomRows<2>();
-  m.R.diagonal().setConstant(std * std);
+  m.R.diagonal() = std.cwiseAbs2();
   return m;
 }
 

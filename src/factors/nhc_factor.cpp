@@ -9,21 +9,21 @@ bool NonHolonomicFactor::Evaluate(double const* const* parameters, double* resid
   const NavState nav = navFromBlock(parameters[0]);
   const Eigen::Matrix3d C_T = nav.q_n_b.toRotationMatrix().transpose();
   const Eigen::Vector3d v_b = C_T * nav.v_eb_n;
-  residuals[0] = weight_ * v_b.y();
-  residuals[1] = weight_ * v_b.z();
+  residuals[0] = weight_.x() * v_b.y();
+  residuals[1] = weight_.y() * v_b.z();
   if (jacobians == nullptr || jacobians[0] == nullptr) return true;
   Eigen::Matrix<double, 3, kNavTangent> J3 = Eigen::Matrix<double, 3, kNavTangent>::Zero();
   J3.block<3, 3>(0, kDv) = C_T;
   J3.block<3, 3>(0, kPhi) = C_T * skew(nav.v_eb_n);
-  const Eigen::Matrix<double, 2, kNavTangent> J = weight_ * J3.bottomRows<2>();
+  const Eigen::Matrix<double, 2, kNavTangent> J = weight_.asDiagonal() * J3.bottomRows<2>();
   navAmbientJacobian<2>(J, parameters[0], jacobians[0]);
   return true;
 }
 
 IntervalNhcFactor::IntervalNhcFactor(const preint::Preintegration& partial,
                                      const Eigen::Vector3d& g_n, const Eigen::Vector3d& w_ie_n,
-                                     double std_m_s)
-    : g_n_(g_n), w_ie_n_(w_ie_n), weight_(1.0 / std_m_s) {
+                                     const Eigen::Vector2d& std_m_s)
+    : g_n_(g_n), w_ie_n_(w_ie_n), weight_(std_m_s.cwiseInverse()) {
   setIncrements(partial);
 }
 
@@ -49,8 +49,8 @@ bool IntervalNhcFactor::Evaluate(double const* const* parameters, double* residu
   const Eigen::Vector3d a = nav.v_eb_n + tau_ * g_n_ - tau_ * w_ie_n_.cross(nav.v_eb_n);
   const Eigen::Vector3d w_b = C_T * w_ie_n_;
   const Eigen::Vector3d v_b = dR_c_T * (C_T * a + dv_c + w_b.cross(earth_terms_));
-  residuals[0] = weight_ * v_b.y();
-  residuals[1] = weight_ * v_b.z();
+  residuals[0] = weight_.x() * v_b.y();
+  residuals[1] = weight_.y() * v_b.z();
   if (jacobians == nullptr) return true;
   if (jacobians[0] != nullptr) {
     Eigen::Matrix<double, 3, kNavTangent> J3 = Eigen::Matrix<double, 3, kNavTangent>::Zero();
@@ -58,14 +58,14 @@ bool IntervalNhcFactor::Evaluate(double const* const* parameters, double* residu
         dR_c_T * C_T * (Eigen::Matrix3d::Identity() - tau_ * skew(w_ie_n_));
     J3.block<3, 3>(0, kPhi) =
         dR_c_T * (C_T * skew(a) - skew(earth_terms_) * C_T * skew(w_ie_n_));
-    const Eigen::Matrix<double, 2, kNavTangent> J = weight_ * J3.bottomRows<2>();
+    const Eigen::Matrix<double, 2, kNavTangent> J = weight_.asDiagonal() * J3.bottomRows<2>();
     navAmbientJacobian<2>(J, parameters[0], jacobians[0]);
   }
   if (jacobians[1] != nullptr) {
     const Eigen::Matrix<double, 3, kSensorDim> J3 =
         skew(v_b) * rightJacobianSO3(theta) * J_phi_ + dR_c_T * J_v_;
     Eigen::Map<Eigen::Matrix<double, 2, kSensorDim, Eigen::RowMajor>> J(jacobians[1]);
-    J = weight_ * J3.bottomRows<2>();
+    J = weight_.asDiagonal() * J3.bottomRows<2>();
   }
   return true;
 }

@@ -41,7 +41,7 @@ Result<EkfConfig> loadEkfConfig(const RunConfig& config) {
            out.align_max_static);
   f.boolean(ekf, s, "gyrocompass", out.gyrocompass);
   f.boolean(ekf, s, "nhc", out.nhc);
-  f.number(ekf, s, "nhc_std_m_s", 1.0, detail::Sign::kPositive, detail::Need::kOptional, out.nhc_std);
+  f.vector2(ekf, s, "nhc_std_m_s", 1.0, detail::Sign::kPositive, true, out.nhc_std);
   f.number(ekf, s, "nhc_rate_hz", 1.0, detail::Sign::kPositive, detail::Need::kOptional, out.nhc_rate_hz);
   const double deg = units::kDegToRad;
   f.boolean(ekf, s, "zupt", out.zupt);

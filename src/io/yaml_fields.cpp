@@ -1,7 +1,9 @@
 #include "yaml_fields.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
+#include <vector>
 
 #include "text_writer.h"
 
@@ -118,8 +120,8 @@ bool YamlFields::number(const YAML::Node& map, const std::string& section, const
   return true;
 }
 
-bool YamlFields::vector3(const YAML::Node& map, const std::string& section, const char* key,
-                         double scale, Sign sign, bool allow_scalar, Eigen::Vector3d& out) {
+bool YamlFields::numbers(const YAML::Node& map, const std::string& section, const char* key,
+                         double scale, Sign sign, bool allow_scalar, std::size_t n, double* out) {
   const std::optional<YAML::Node> found = present(map, section, key, Need::kOptional);
   if (!found) return false;
   const YAML::Node& value = *found;
@@ -127,26 +129,36 @@ bool YamlFields::vector3(const YAML::Node& map, const std::string& section, cons
   if (allow_scalar && value.IsScalar()) {
     double x = 0.0;
     if (!scalarNumber(value, name, scale, sign, x)) return false;
-    out = Eigen::Vector3d::Constant(x);
+    std::fill(out, out + n, x);
     return true;
   }
-  const std::string expected =
-      allow_scalar ? "a number or a sequence of 3 numbers" : "a sequence of 3 numbers";
+  const std::string seq = "a sequence of " + std::to_string(n) + " numbers";
+  const std::string expected = allow_scalar ? "a number or " + seq : seq;
   if (!value.IsSequence()) {
     fail(value, name + ": expected " + expected + ", found " + describe(value));
     return false;
   }
-  if (value.size() != 3) {
+  if (value.size() != n) {
     fail(value, name + ": expected " + expected + ", found " + std::to_string(value.size()) +
                     " elements");
     return false;
   }
-  Eigen::Vector3d v;
-  for (std::size_t k = 0; k < 3; ++k) {
+  std::vector<double> v(n);
+  for (std::size_t k = 0; k < n; ++k) {
     if (!scalarNumber(value[k], name + "[" + std::to_string(k) + "]", scale, sign, v[k])) return false;
   }
-  out = v;
+  std::copy(v.begin(), v.end(), out);
   return true;
+}
+
+bool YamlFields::vector3(const YAML::Node& map, const std::string& section, const char* key,
+                         double scale, Sign sign, bool allow_scalar, Eigen::Vector3d& out) {
+  return numbers(map, section, key, scale, sign, allow_scalar, 3, out.data());
+}
+
+bool YamlFields::vector2(const YAML::Node& map, const std::string& section, const char* key,
+                         double scale, Sign sign, bool allow_scalar, Eigen::Vector2d& out) {
+  return numbers(map, section, key, scale, sign, allow_scalar, 2, out.data());
 }
 
 bool YamlFields::vector3(const YAML::Node& map, const std::string& section, const char* key,

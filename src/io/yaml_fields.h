@@ -45,6 +45,9 @@ class YamlFields {
                Sign sign, bool allow_scalar, Eigen::Vector3d& out);
   bool vector3(const YAML::Node& map, const std::string& section, const char* key, double scale,
                Sign sign, bool allow_scalar, std::optional<Eigen::Vector3d>& out);
+  // A sequence of two numbers, or (allow_scalar) one number for both.
+  bool vector2(const YAML::Node& map, const std::string& section, const char* key, double scale,
+               Sign sign, bool allow_scalar, Eigen::Vector2d& out);
   bool text(const YAML::Node& map, const std::string& section, const char* key, Need need,
             std::string& out);
   bool boolean(const YAML::Node& map, const std::string& section, const char* key, bool& out);
@@ -61,6 +64,9 @@ class YamlFields {
                                     const char* key, Need need);
   bool scalarNumber(const YAML::Node& node, const std::string& name, double scale, Sign sign,
                     double& out);
+  // `n` numbers (or one for all, allow_scalar) into out[0..n); out untouched unless all are valid.
+  bool numbers(const YAML::Node& map, const std::string& section, const char* key, double scale,
+               Sign sign, bool allow_scalar, std::size_t n, double* out);
 
   std::string path_;
   std::optional<Error> error_;

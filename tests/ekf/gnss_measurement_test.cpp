@@ -67,16 +67,18 @@ TEST(NonHolonomic, JacobianMatchesNumericalDifferences) {
   s.nav.p_llh = Eigen::Vector3d(degToRad(40.0), degToRad(-105.0), 1600.0);
   s.nav.v_eb_n = Eigen::Vector3d(8.0, -6.0, 0.3);
   s.nav.q_n_b = quatFromEuler(Eigen::Vector3d(degToRad(2.0), degToRad(-3.0), degToRad(-40.0)));
-  const Measurement m = nonHolonomicMeasurement(s.nav, 0.1);
+  const Eigen::Vector2d nhc_std(0.1, 0.3);  // lateral, vertical
+  const Measurement m = nonHolonomicMeasurement(s.nav, nhc_std);
   ASSERT_EQ(m.z.size(), 2);
   for (int i = 0; i < kStateDim; ++i) {
     StateVector dx = StateVector::Zero();
     dx[i] = 1e-6;
-    const MeasVector numeric = -(nonHolonomicMeasurement(applyCorrection(s, dx).nav, 0.1).z -
-                                 nonHolonomicMeasurement(applyCorrection(s, -dx).nav, 0.1).z) / 2e-6;
+    const MeasVector numeric = -(nonHolonomicMeasurement(applyCorrection(s, dx).nav, nhc_std).z -
+                                 nonHolonomicMeasurement(applyCorrection(s, -dx).nav, nhc_std).z) / 2e-6;
     EXPECT_LT((numeric - m.H.col(i)).norm(), 1e-6 * (1.0 + numeric.norm())) << "column " << i;
   }
-  EXPECT_NEAR(m.R(1, 1), 0.01, 1e-15);
+  EXPECT_NEAR(m.R(0, 0), 0.01, 1e-15);  // lateral
+  EXPECT_NEAR(m.R(1, 1), 0.09, 1e-15);  // vertical
 }
 
 TEST(StaticUpdates, ZeroRateJacobianMatchesNumericalDifferences) {

@@ -169,9 +169,17 @@ TEST(GnssFactors, GradientChecker) {
 
 TEST(NonHolonomicFactor, GradientCheckerAndZeroForForwardMotion) {
   const sim::SimOutput& sim = agileDrive();
-  const NonHolonomicFactor f(0.1);
+  const NonHolonomicFactor f(Eigen::Vector2d(0.1, 0.3));  // lateral, vertical
   Node n = nodeFrom(perturbed(sim.truth[1800], 0.7), someSensors());
   checkGradients(f, {&kNav}, {n.nav}, 1e-6, "NonHolonomicFactor");
+  // Each component whitened by its own std.
+  const double* pn[1] = {n.nav};
+  Eigen::Vector2d e_f, e_same;
+  f.Evaluate(pn, e_f.data(), nullptr);
+  NonHolonomicFactor(Eigen::Vector2d::Constant(0.1)).Evaluate(pn, e_same.data(), nullptr);
+  EXPECT_GT(std::abs(e_same.y()), 1e-3);
+  EXPECT_DOUBLE_EQ(e_f.x(), e_same.x());
+  EXPECT_NEAR(e_f.y(), e_same.y() / 3.0, 1e-12 * std::abs(e_same.y()));
   Node truth = nodeFrom(sim.truth[800], someSensors());  // straight, level: velocity along body x
   const double* params[1] = {truth.nav};
   double e[2];
@@ -191,14 +199,14 @@ TEST(IntervalNhcFactor, GradientCheckerAndEqualToTheNodeConstraintAtTheTruth) {
     // the instant equals the node constraint evaluated on the truth there.
     const preint::Preintegration exact = testing::preintegrate(
         sim.imu_true, sim.truth, a, b, preint::SensorVector::Zero(), noise);
-    const IntervalNhcFactor f(exact, g_n, w_ie, 0.1);
+    const IntervalNhcFactor f(exact, g_n, w_ie, Eigen::Vector2d::Constant(0.1));
     Node i = nodeFrom(sim.truth[a], preint::SensorVector::Zero());
     Node j = nodeFrom(sim.truth[b], preint::SensorVector::Zero());
     const double* pi[2] = {i.nav, i.s.data()};
     const double* pj[1] = {j.nav};
     Eigen::Vector2d e_interval, e_node;
     f.Evaluate(pi, e_interval.data(), nullptr);
-    NonHolonomicFactor(0.1).Evaluate(pj, e_node.data(), nullptr);
+    NonHolonomicFactor(Eigen::Vector2d::Constant(0.1)).Evaluate(pj, e_node.data(), nullptr);
     // The mechanization's own error (~2e-4 m/s in this turn), over 0.1 m/s.
     std::printf("IntervalNhcFactor %zu -> %zu: |e - e_node| = %.2e (in 0.1 m/s)\n", a, b,
                 (e_interval - e_node).norm());
@@ -206,7 +214,7 @@ TEST(IntervalNhcFactor, GradientCheckerAndEqualToTheNodeConstraintAtTheTruth) {
     // Away from the truth and from the linearization point.
     const preint::Preintegration pre =
         testing::preintegrate(sim.imu_true, sim.truth, a, b, someSensors(), noise);
-    const IntervalNhcFactor g(pre, g_n, w_ie, 0.1);
+    const IntervalNhcFactor g(pre, g_n, w_ie, Eigen::Vector2d(0.1, 0.3));
     Node x = nodeFrom(perturbed(sim.truth[a], 0.7), someSensors() * 1.7);
     checkGradients(g, {&kNav, nullptr}, {x.nav, x.s.data()}, 1e-6, "IntervalNhcFactor");
   }

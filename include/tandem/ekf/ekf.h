@@ -42,10 +42,11 @@ struct EkfOptions {
   // rate's noise, ARW^2 / window, is added to R_v.
   double lever_rate_window_s = 0.02;
   // Non-holonomic constraint (land vehicle: no lateral or vertical body
-  // velocity at the IMU), applied at nhc_rate_hz with std nhc_std [m/s]; off by default.
+  // velocity at the IMU), applied at nhc_rate_hz with std nhc_std (lateral, vertical) [m/s];
+  // off by default.
   bool nhc = false;
   double nhc_rate_hz = 10.0;
-  double nhc_std = 0.1;
+  Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);
   // Zero-velocity and zero-angular-rate updates while the IMU window is static
   // (ins::StaticDetector), at zupt_rate_hz; off by default.
   bool zupt = false;

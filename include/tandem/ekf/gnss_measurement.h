@@ -46,7 +46,7 @@ Measurement gnssMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b,
 // Non-holonomic constraint: the body-frame velocity of the IMU has no lateral
 // and vertical component, z = 0 - [R_b_n v]_{y,z}; with C_true = (I + [phi x]) C,
 // v_b,true = v_b + R_b_n dv + R_b_n [v x] phi (Shin 2001, Sect. 4.3; Groves 2013 Sect. 13.3.1).
-Measurement nonHolonomicMeasurement(const NavState& nav, double std);
+Measurement nonHolonomicMeasurement(const NavState& nav, const Eigen::Vector2d& std);
 
 // Zero-velocity update: z = 0 - v, H = [0 I 0 ...].
 Measurement zeroVelocityMeasurement(const NavState& nav, double std);

@@ -1,7 +1,7 @@
 #pragma once
 // Non-holonomic constraint of a land vehicle at one node (the filter's
 // ekf nhc pseudo-measurement): no lateral and no vertical body velocity at the IMU,
-//   v_b = C^T v_eb_n,   e = [v_b,y, v_b,z] / std
+//   v_b = C^T v_eb_n,   e = [v_b,y / std_lat, v_b,z / std_vert]
 //   de/d[dv, phi] = [E C^T, E C^T [v x]] / std,   E = rows y, z of I.
 // (With q (+) phi = Exp(phi) q: C^T -> C^T (I - [phi x]), so d(C^T v)/dphi = C^T [v x].)
 #include <ceres/sized_cost_function.h>
@@ -15,12 +15,13 @@ namespace tandem::factors {
 
 class NonHolonomicFactor final : public ceres::SizedCostFunction<2, kNavAmbient> {
  public:
-  explicit NonHolonomicFactor(double std_m_s) : weight_(1.0 / std_m_s) {}
+  // std_m_s: lateral, vertical [m/s].
+  explicit NonHolonomicFactor(const Eigen::Vector2d& std_m_s) : weight_(std_m_s.cwiseInverse()) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
  private:
-  double weight_;
+  Eigen::Vector2d weight_;  // 1 / std: lateral, vertical
 };
 
 // The same constraint at an instant tau inside the interval after node i (the
@@ -43,7 +44,7 @@ class IntervalNhcFactor final : public ceres::SizedCostFunction<2, kNavAmbient, 
  public:
   // `partial`: the preintegration from t_i to the instant; g_n, w_ie_n at node i.
   IntervalNhcFactor(const preint::Preintegration& partial, const Eigen::Vector3d& g_n,
-                    const Eigen::Vector3d& w_ie_n, double std_m_s);
+                    const Eigen::Vector3d& w_ie_n, const Eigen::Vector2d& std_m_s);
   // New increments (after re-integration about a new sensor estimate).
   void setIncrements(const preint::Preintegration& partial);
   double tau() const { return tau_; }
@@ -58,7 +59,7 @@ class IntervalNhcFactor final : public ceres::SizedCostFunction<2, kNavAmbient, 
   Eigen::Matrix<double, 3, kSensorDim> J_v_, J_phi_;
   preint::SensorVector linearization_;
   Eigen::Vector3d g_n_, w_ie_n_;
-  double weight_;
+  Eigen::Vector2d weight_;  // 1 / std: lateral, vertical
 };
 
 }  // namespace tandem::factors

@@ -11,7 +11,7 @@
 //     align_max_static_s: 60      # longest static start used for levelling
 //     gyrocompass: false          # initial.align: static — heading by gyrocompassing
 //     nhc: false                  # non-holonomic constraint (no lateral/vertical body velocity)
-//     nhc_std_m_s: 0.1            # its 1-sigma
+//     nhc_std_m_s: 0.1            # its 1-sigma: one for both, or [lateral, vertical]
 //     nhc_rate_hz: 10             # how often it is applied
 //     zupt: false                 # zero-velocity + zero-rate updates while the IMU is static
 //     zupt_rate_hz: 1
@@ -40,7 +40,7 @@ struct EkfConfig {
   double align_max_static = 60.0;       // [s]
   bool gyrocompass = false;
   bool nhc = false;
-  double nhc_std = 0.1;      // [m/s]
+  Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);  // lateral, vertical [m/s]
   double nhc_rate_hz = 10.0;  // [Hz]
   bool zupt = false;
   double zupt_rate_hz = 1.0;     // [Hz]

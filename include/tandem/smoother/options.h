@@ -30,7 +30,7 @@ struct SmootherOptions {
   // per second; a node standing for an interval dt gets std / sqrt(nhc_rate_hz dt)
   // (at least std), the same information per second as the filter's.
   bool nhc = false;
-  double nhc_std = 0.1;       // [m/s]
+  Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);  // lateral, vertical [m/s]
   double nhc_rate_hz = 10.0;  // [Hz]
 
   // Nodes: at every GNSS epoch; while GNSS is missing, one every outage_node_spacing_s.
