@@ -1,10 +1,12 @@
 #include "commands/sim_command.h"
 
+#include <algorithm>
 #include <ostream>
 
 #include "commands/output_paths.h"
 #include "commands/sim_calibration_command.h"
 #include "tandem/core/rotation.h"
+#include "tandem/core/units.h"
 #include "tandem/io/calib_scenario_config.h"
 #include "tandem/io/config.h"
 #include "tandem/io/gnss_reader.h"
@@ -94,6 +96,13 @@ int simCommand(const SimOptions& options, std::ostream& out, std::ostream& err) 
   out << "sim " << scenario.value().name << ": " << duration << " s, " << o.imu_measured.size()
       << " IMU samples, " << o.gnss.size() << " GNSS epochs -> " << options.out_dir
       << " (imu.txt gnss.txt truth.nav truth.csv config.yaml)\n";
+  const double misalignment =
+      std::max(o.errors.gyro_misalignment.cwiseAbs().maxCoeff(), o.errors.accel_misalignment.cwiseAbs().maxCoeff());
+  if (misalignment > 0.0) {
+    err << "tandem sim: warning: the IMU data has axis misalignment (up to " << misalignment * units::kRadToDeg
+        << " deg), which the estimators do not model (docs/ekf.md#what-is-not-modelled): expect over-confident "
+           "covariances, or set imu.gyro_misalignment_std_deg and imu.accel_misalignment_std_deg to 0\n";
+  }
   return 0;
 }
 

@@ -40,6 +40,30 @@ fs::path simulatedCase(const fs::path& dir) {
   return dir / "data";
 }
 
+// The simulator can inject axis misalignment, which no estimator models: it says so on stderr.
+TEST(Cli, SimWarnsAboutMisalignmentTheEstimatorsDoNotModel) {
+  const TempDir tmp;
+  for (const bool aligned : {false, true}) {
+    const fs::path scenario = tmp.path() / "scenario.yaml";
+    std::ofstream(scenario) << "name: m\nseed: 1\nstart_time_s: 100.0\n"
+                               "initial: {lat_deg: 45.0, lon_deg: 7.0, h_m: 300.0, yaw_deg: 0.0, speed_m_s: 0.0}\n"
+                            << (aligned ? "imu: {rate_hz: 100, grade: automotive, gyro_misalignment_std_deg: 0, "
+                                          "accel_misalignment_std_deg: 0}\n"
+                                        : "imu: {rate_hz: 100, grade: automotive}\n")
+                            << "segments:\n  - {type: static, duration_s: 2}\n";
+    std::ostringstream out, err;
+    SimOptions o;
+    o.scenario_path = scenario.string();
+    o.out_dir = (tmp.path() / (aligned ? "a" : "m")).string();
+    ASSERT_EQ(simCommand(o, out, err), 0) << err.str();
+    if (aligned) {
+      EXPECT_TRUE(err.str().empty()) << err.str();
+    } else {
+      EXPECT_NE(err.str().find("warning: the IMU data has axis misalignment"), std::string::npos) << err.str();
+    }
+  }
+}
+
 TEST(Cli, SimRunEvalEndToEnd) {
   const TempDir tmp;
   const fs::path& dir = tmp.path();
