@@ -143,6 +143,7 @@ Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& in
   options.single_std_factor = c.single_std_factor;
   options.nhc = c.nhc;
   options.nhc_std = c.nhc_std;
+  options.nhc_p_b_c_b = c.nhc_p_b_c_b;
   options.nhc_rate_hz = c.nhc_rate_hz;
   options.zupt = c.zupt;
   options.zupt_rate_hz = c.zupt_rate_hz;

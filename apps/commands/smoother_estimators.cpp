@@ -108,6 +108,7 @@ Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
   o.use_velocity = setup.options.use_velocity;
   o.nhc = setup.options.nhc;
   o.nhc_std = setup.options.nhc_std;
+  o.nhc_p_b_c_b = setup.options.nhc_p_b_c_b;
   o.nhc_rate_hz = setup.options.nhc_rate_hz;
   o.float_std_factor = sc.float_std_factor;
   o.single_std_factor = sc.single_std_factor;

@@ -69,12 +69,16 @@ double Ekf::stdScale(int quality) const {
   return 1.0;  // 1 = fix, 0 = not given
 }
 
-UpdateResult Ekf::updateGnss(const GnssEpoch& epoch) {
-  Eigen::Vector3d w_lever = w_ib_b_;
+void Ekf::leverRate(Eigen::Vector3d* w, Eigen::Vector3d* w_var) const {
+  *w = w_ib_b_;
   double window = 0.0;
-  averagedRate(&w_lever, &window);
-  const Eigen::Vector3d w_var =
-      window > 0.0 ? Eigen::Vector3d(options_.noise.arw.cwiseAbs2() / window) : Eigen::Vector3d::Zero();
+  averagedRate(w, &window);
+  *w_var = window > 0.0 ? Eigen::Vector3d(options_.noise.arw.cwiseAbs2() / window) : Eigen::Vector3d::Zero();
+}
+
+UpdateResult Ekf::updateGnss(const GnssEpoch& epoch) {
+  Eigen::Vector3d w_lever, w_var;
+  leverRate(&w_lever, &w_var);
   const Measurement m = gnssMeasurement(nominal_.nav, w_lever, options_.p_b_a_b, epoch,
                                         options_.use_velocity, stdScale(epoch.quality), w_var);
   UpdateResult result = applyMeasurement(m, true);
@@ -87,7 +91,10 @@ UpdateResult Ekf::updateGnss(const GnssEpoch& epoch) {
 }
 
 UpdateResult Ekf::updateNonHolonomic() {
-  const Measurement m = nonHolonomicMeasurement(nominal_.nav, options_.nhc_std);
+  Eigen::Vector3d w_lever, w_var;
+  leverRate(&w_lever, &w_var);
+  const Measurement m =
+      nonHolonomicMeasurement(nominal_.nav, options_.nhc_std, options_.nhc_p_b_c_b, w_lever, w_var);
   UpdateResult result = applyMeasurement(m, false);
   if (result.accepted) {
     ++stats_.nhc_updates;

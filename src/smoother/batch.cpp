@@ -109,6 +109,7 @@ std::vector<ekf::FilterState> filterNodes(const NodeSchedule& schedule, const im
   o.lever_rate_window_s = options.lever_rate_window_s;
   o.nhc = options.nhc;
   o.nhc_std = options.nhc_std;
+  o.nhc_p_b_c_b = options.nhc_p_b_c_b;
   o.nhc_rate_hz = options.nhc_rate_hz;
   ekf::Ekf filter(initial, P0, o);
   // The estimate at each node time: after the update there (GNSS nodes), else at the IMU epoch.

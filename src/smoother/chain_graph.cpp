@@ -109,18 +109,36 @@ void ChainGraph::addNhcFactors(ChainNode& prev, ChainNode& n, const IntervalData
     if (!interval->output_at_end[k] || piece.t < next_nhc_) continue;
     while (next_nhc_ <= piece.t) next_nhc_ = next_nhc_.plusNanoseconds(period_ns);
     if (k + 1 == count) {
-      n.nhc = std::make_unique<factors::NonHolonomicFactor>(options_.nhc_std);
-      n.nhc_id = problem_->AddResidualBlock(n.nhc.get(), nullptr, n.nav.data());
+      n.nhc = std::make_unique<factors::NonHolonomicFactor>(nhcLever(*interval, k));
+      n.nhc_id = problem_->AddResidualBlock(n.nhc.get(), nullptr, n.nav.data(), n.sensors.data());
       continue;
     }
     NhcInstant instant;
     instant.pieces = k + 1;
     instant.cost =
-        std::make_unique<factors::IntervalNhcFactor>(partial, g_n, w_ie, options_.nhc_std);
+        std::make_unique<factors::IntervalNhcFactor>(partial, g_n, w_ie, nhcLever(*interval, k));
     instant.id = problem_->AddResidualBlock(instant.cost.get(), nullptr, prev.nav.data(),
                                             prev.sensors.data());
     prev.nhc_between.push_back(std::move(instant));
   }
+}
+
+// The raw body rate averaged over the lever_rate_window_s that ends with pieces[k], as the filter's
+// ring buffer does (reaching back at most to the piece before the interval).
+factors::NhcLever ChainGraph::nhcLever(const IntervalData& interval, std::size_t k) const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double window = 0.0;
+  for (std::size_t i = k + 1; i-- > 0 && window < options_.lever_rate_window_s;) {
+    sum += interval.pieces[i].dtheta_b;
+    window += interval.pieces[i].dt;
+  }
+  if (window < options_.lever_rate_window_s && interval.has_previous) {
+    sum += interval.previous.dtheta_b;
+    window += interval.previous.dt;
+  }
+  if (window <= 0.0) return factors::NhcLever(options_.nhc_std, options_.nhc_p_b_c_b);
+  return factors::NhcLever(options_.nhc_std, options_.nhc_p_b_c_b, sum / window,
+                           options_.noise.arw.cwiseAbs2() / window);
 }
 
 void ChainGraph::reintegrateNhc(ChainNode& n, const preint::SensorVector& sensors) {

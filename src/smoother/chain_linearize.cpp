@@ -115,7 +115,9 @@ ChainInformation ChainGraph::linearize() const {
       accumulate(*n.prior, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}},
                  nav_manifold_, info);
     const auto gnssLoss = [&](const GnssFactorState& g) { return lossOf(g); };
-    if (n.nhc) accumulate(*n.nhc, nullptr, {{k, n.nav.data(), true}}, nav_manifold_, info);
+    if (n.nhc)
+      accumulate(*n.nhc, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}}, nav_manifold_,
+                 info);
     for (const NhcInstant& c : n.nhc_between) {
       accumulate(*c.cost, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}},
                  nav_manifold_, info);
@@ -152,7 +154,9 @@ void ChainGraph::marginalizeOldest() {
     accumulate(*n0.prior, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}},
                nav_manifold_, info);
   const auto gnssLoss = [&](const GnssFactorState& g) { return lossOf(g); };
-  if (n0.nhc) accumulate(*n0.nhc, nullptr, {{0, n0.nav.data(), true}}, nav_manifold_, info);
+  if (n0.nhc)
+    accumulate(*n0.nhc, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}}, nav_manifold_,
+               info);
   for (const NhcInstant& c : n0.nhc_between) {
     accumulate(*c.cost, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}},
                nav_manifold_, info);

@@ -68,17 +68,28 @@ TEST(NonHolonomic, JacobianMatchesNumericalDifferences) {
   s.nav.v_eb_n = Eigen::Vector3d(8.0, -6.0, 0.3);
   s.nav.q_n_b = quatFromEuler(Eigen::Vector3d(degToRad(2.0), degToRad(-3.0), degToRad(-40.0)));
   const Eigen::Vector2d nhc_std(0.1, 0.3);  // lateral, vertical
-  const Measurement m = nonHolonomicMeasurement(s.nav, nhc_std);
+  // The constraint at a point 1.5 m ahead of and 0.8 m below the IMU, turning at (0.05, -0.1, 0.3) rad/s.
+  const Eigen::Vector3d p_b_c_b(1.5, 0.2, 0.8), w_raw(0.05, -0.1, 0.3);
+  const auto nhc = [&](const FilterState& x) {
+    const Eigen::Vector3d w = (w_raw - x.sensors.gyro_bias)
+                                  .cwiseQuotient(Eigen::Vector3d::Ones() + x.sensors.gyro_scale);
+    return nonHolonomicMeasurement(x.nav, nhc_std, p_b_c_b, w);
+  };
+  const Measurement m = nhc(s);
   ASSERT_EQ(m.z.size(), 2);
   for (int i = 0; i < kStateDim; ++i) {
     StateVector dx = StateVector::Zero();
     dx[i] = 1e-6;
-    const MeasVector numeric = -(nonHolonomicMeasurement(applyCorrection(s, dx).nav, nhc_std).z -
-                                 nonHolonomicMeasurement(applyCorrection(s, -dx).nav, nhc_std).z) / 2e-6;
+    const MeasVector numeric = -(nhc(applyCorrection(s, dx)).z - nhc(applyCorrection(s, -dx)).z) / 2e-6;
     EXPECT_LT((numeric - m.H.col(i)).norm(), 1e-6 * (1.0 + numeric.norm())) << "column " << i;
   }
+  EXPECT_GT((m.H.block<2, 3>(0, kBg).norm()), 0.1);  // the lever arm makes the gyro errors observable
   EXPECT_NEAR(m.R(0, 0), 0.01, 1e-15);  // lateral
   EXPECT_NEAR(m.R(1, 1), 0.09, 1e-15);  // vertical
+  // Without a lever arm: the IMU's own velocity.
+  const Measurement at_imu = nonHolonomicMeasurement(s.nav, nhc_std);
+  EXPECT_EQ((at_imu.H.block<2, 3>(0, kBg).norm() + at_imu.H.block<2, 3>(0, kSg).norm()), 0.0);
+  EXPECT_NEAR(at_imu.z.norm(), (s.nav.q_n_b.inverse() * s.nav.v_eb_n).tail<2>().norm(), 1e-12);
 }
 
 TEST(StaticUpdates, ZeroRateJacobianMatchesNumericalDifferences) {

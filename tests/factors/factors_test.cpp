@@ -4,10 +4,12 @@
 
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 #include "../preint/preint_support.h"
 #include "factor_test_support.h"
 #include "tandem/core/perturbation.h"
+#include "tandem/ekf/gnss_measurement.h"
 #include "tandem/factors/gnss_factors.h"
 #include "tandem/factors/imu_factor.h"
 #include "tandem/factors/imu_factor_autodiff.h"
@@ -167,24 +169,53 @@ TEST(GnssFactors, GradientChecker) {
   checkGradients(vel, {&kNav, nullptr}, {n.nav, n.s.data()}, 1e-6, "GnssVelocityFactor");
 }
 
+// A constraint point 1.5 m ahead of, 0.2 m right of and 0.8 m below the IMU; a rate and its noise.
+factors::NhcLever someLever(const Eigen::Vector2d& std_m_s) {
+  return factors::NhcLever(std_m_s, Eigen::Vector3d(1.5, 0.2, 0.8), Eigen::Vector3d(0.05, -0.1, 0.3),
+                           Eigen::Vector3d::Constant(1e-6));
+}
+
 TEST(NonHolonomicFactor, GradientCheckerAndZeroForForwardMotion) {
   const sim::SimOutput& sim = agileDrive();
-  const NonHolonomicFactor f(Eigen::Vector2d(0.1, 0.3));  // lateral, vertical
   Node n = nodeFrom(perturbed(sim.truth[1800], 0.7), someSensors());
-  checkGradients(f, {&kNav}, {n.nav}, 1e-6, "NonHolonomicFactor");
-  // Each component whitened by its own std.
-  const double* pn[1] = {n.nav};
+  for (const Eigen::Vector3d& lever : std::vector<Eigen::Vector3d>{Eigen::Vector3d::Zero(), Eigen::Vector3d(1.5, 0.2, 0.8)}) {
+    const NonHolonomicFactor f(factors::NhcLever(Eigen::Vector2d(0.1, 0.3), lever,
+                                                 Eigen::Vector3d(0.05, -0.1, 0.3), Eigen::Vector3d::Constant(1e-6)));
+    checkGradients(f, {&kNav, nullptr}, {n.nav, n.s.data()}, 1e-6, "NonHolonomicFactor");
+  }
+  // Without a lever arm each component is whitened by its own std.
+  const double* pn[2] = {n.nav, n.s.data()};
   Eigen::Vector2d e_f, e_same;
-  f.Evaluate(pn, e_f.data(), nullptr);
-  NonHolonomicFactor(Eigen::Vector2d::Constant(0.1)).Evaluate(pn, e_same.data(), nullptr);
+  NonHolonomicFactor(factors::NhcLever(Eigen::Vector2d(0.1, 0.3))).Evaluate(pn, e_f.data(), nullptr);
+  NonHolonomicFactor(factors::NhcLever(Eigen::Vector2d::Constant(0.1))).Evaluate(pn, e_same.data(), nullptr);
   EXPECT_GT(std::abs(e_same.y()), 1e-3);
   EXPECT_DOUBLE_EQ(e_f.x(), e_same.x());
   EXPECT_NEAR(e_f.y(), e_same.y() / 3.0, 1e-12 * std::abs(e_same.y()));
-  Node truth = nodeFrom(sim.truth[800], someSensors());  // straight, level: velocity along body x
-  const double* params[1] = {truth.nav};
+  Node truth = nodeFrom(sim.truth[800], preint::SensorVector::Zero());  // straight, level: along body x
+  const double* params[2] = {truth.nav, truth.s.data()};
   double e[2];
-  f.Evaluate(params, e, nullptr);
+  NonHolonomicFactor(factors::NhcLever(Eigen::Vector2d::Constant(0.1))).Evaluate(params, e, nullptr);
   EXPECT_LT(std::abs(e[0]) + std::abs(e[1]), 1e-6);
+}
+
+// One model: the factor's residual is the filter's NHC measurement (ekf/gnss_measurement.h) whitened
+// by the same R, lever arm, rate compensation and rate noise included.
+TEST(NonHolonomicFactor, IsTheFiltersMeasurementWhitened) {
+  const sim::SimOutput& sim = agileDrive();
+  const preint::SensorVector s = someSensors();
+  Node n = nodeFrom(perturbed(sim.truth[1800], 0.7), s);
+  const factors::NhcLever lever = someLever(Eigen::Vector2d(0.1, 0.3));
+  const double* pn[2] = {n.nav, n.s.data()};
+  Eigen::Vector2d e;
+  NonHolonomicFactor(lever).Evaluate(pn, e.data(), nullptr);
+  const Eigen::Vector3d w = (lever.w_raw - s.segment<3>(preint::kGyroBias))
+                                .cwiseQuotient(Eigen::Vector3d::Ones() + s.segment<3>(preint::kGyroScale));
+  const ekf::Measurement m = ekf::nonHolonomicMeasurement(factors::navFromBlock(n.nav), Eigen::Vector2d(0.1, 0.3),
+                                                          lever.lever, w, Eigen::Vector3d::Constant(1e-6));
+  const Eigen::Vector2d h = -m.z;
+  EXPECT_LT((e - lever.sqrt_info * h).norm(), 1e-12 * (1.0 + e.norm()));
+  const Eigen::Matrix2d info = lever.sqrt_info.transpose() * lever.sqrt_info;
+  EXPECT_LT((info * m.R - Eigen::Matrix2d::Identity()).norm(), 1e-9);
 }
 
 TEST(IntervalNhcFactor, GradientCheckerAndEqualToTheNodeConstraintAtTheTruth) {
@@ -196,27 +227,32 @@ TEST(IntervalNhcFactor, GradientCheckerAndEqualToTheNodeConstraintAtTheTruth) {
     const Eigen::Vector3d g_n = geodesy::normalGravityNed(lat_h.x(), lat_h.z());
     const Eigen::Vector3d w_ie = geodesy::earthRateNed(lat_h.x());
     // Exact increments about zero sensor errors: at the truth the constraint at
-    // the instant equals the node constraint evaluated on the truth there.
+    // the instant equals the node constraint evaluated on the truth there (with the
+    // same lever-arm term on both).
     const preint::Preintegration exact = testing::preintegrate(
         sim.imu_true, sim.truth, a, b, preint::SensorVector::Zero(), noise);
-    const IntervalNhcFactor f(exact, g_n, w_ie, Eigen::Vector2d::Constant(0.1));
+    const factors::NhcLever lever = someLever(Eigen::Vector2d::Constant(0.1));
+    const IntervalNhcFactor f(exact, g_n, w_ie, lever);
     Node i = nodeFrom(sim.truth[a], preint::SensorVector::Zero());
     Node j = nodeFrom(sim.truth[b], preint::SensorVector::Zero());
     const double* pi[2] = {i.nav, i.s.data()};
-    const double* pj[1] = {j.nav};
+    const double* pj[2] = {j.nav, j.s.data()};
     Eigen::Vector2d e_interval, e_node;
     f.Evaluate(pi, e_interval.data(), nullptr);
-    NonHolonomicFactor(Eigen::Vector2d::Constant(0.1)).Evaluate(pj, e_node.data(), nullptr);
+    NonHolonomicFactor(lever).Evaluate(pj, e_node.data(), nullptr);
     // The mechanization's own error (~2e-4 m/s in this turn), over 0.1 m/s.
     std::printf("IntervalNhcFactor %zu -> %zu: |e - e_node| = %.2e (in 0.1 m/s)\n", a, b,
                 (e_interval - e_node).norm());
     EXPECT_LT((e_interval - e_node).norm(), 3e-3) << a << " -> " << b;
-    // Away from the truth and from the linearization point.
+    // Away from the truth and from the linearization point, with and without the lever arm.
     const preint::Preintegration pre =
         testing::preintegrate(sim.imu_true, sim.truth, a, b, someSensors(), noise);
-    const IntervalNhcFactor g(pre, g_n, w_ie, Eigen::Vector2d(0.1, 0.3));
     Node x = nodeFrom(perturbed(sim.truth[a], 0.7), someSensors() * 1.7);
-    checkGradients(g, {&kNav, nullptr}, {x.nav, x.s.data()}, 1e-6, "IntervalNhcFactor");
+    for (const factors::NhcLever& l : std::vector<factors::NhcLever>{someLever(Eigen::Vector2d(0.1, 0.3)),
+                                                                      factors::NhcLever(Eigen::Vector2d(0.1, 0.3))}) {
+      const IntervalNhcFactor g(pre, g_n, w_ie, l);
+      checkGradients(g, {&kNav, nullptr}, {x.nav, x.s.data()}, 1e-6, "IntervalNhcFactor");
+    }
   }
 }
 

@@ -29,6 +29,10 @@ TEST(EkfConfigNhc, OneStdForBothOrLateralAndVertical) {
   const Result<EkfConfig> fallback = ekfFrom(dir, "ekf: {nhc: true}\n");
   ASSERT_TRUE(fallback.ok()) << fallback.error().message;
   EXPECT_EQ(fallback.value().nhc_std, Eigen::Vector2d(0.1, 0.1));
+  EXPECT_EQ(fallback.value().nhc_p_b_c_b, Eigen::Vector3d::Zero());  // at the IMU
+  const Result<EkfConfig> lever = ekfFrom(dir, "ekf: {nhc: true, nhc_lever_arm_m: [1.2, 0, 0.65]}\n");
+  ASSERT_TRUE(lever.ok()) << lever.error().message;
+  EXPECT_EQ(lever.value().nhc_p_b_c_b, Eigen::Vector3d(1.2, 0.0, 0.65));
 }
 
 TEST(EkfConfigNhc, WrongLengthOrSignIsAFileLineError) {
@@ -37,6 +41,8 @@ TEST(EkfConfigNhc, WrongLengthOrSignIsAFileLineError) {
                    "ekf.nhc_std_m_s: expected a number or a sequence of 2 numbers, found 3 elements");
   EXPECT_ERROR_HAS(ekfFrom(dir, "ekf:\n  nhc_std_m_s: [0.2, -0.5]\n"), "config.yaml:3:",
                    "ekf.nhc_std_m_s[1]");
+  EXPECT_ERROR_HAS(ekfFrom(dir, "ekf:\n  nhc_lever_arm_m: 0.5\n"), "config.yaml:3:",
+                   "ekf.nhc_lever_arm_m: expected a sequence of 3 numbers");
 }
 
 }  // namespace

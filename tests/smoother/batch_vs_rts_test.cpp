@@ -16,8 +16,10 @@ namespace tandem::smoother {
 namespace {
 
 // Prior sensor errors: zero, or a calibration-like non-zero prior mean with a short correlation time
-// (the Gauss-Markov mean of both estimators is the prior, so they must still agree).
-class BatchVsRts : public ::testing::TestWithParam<bool> {};
+// (the Gauss-Markov mean of both estimators is the prior, so they must still agree); or zero and
+// the NHC at a point away from the IMU (its lever-arm and rate terms are one model in both).
+enum class Variant { kZero, kNonZeroMean, kNhcLever };
+class BatchVsRts : public ::testing::TestWithParam<Variant> {};
 
 TEST_P(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
   sim::Scenario scenario = testing::drive600(imu::ImuGrade::kTactical, 11);
@@ -27,7 +29,15 @@ TEST_P(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
   const sim::SimOutput& sim = simr.value();
   SmootherOptions so = testing::smootherOptionsFor(imu::ImuGrade::kTactical, true);
   ekf::FilterState start = testing::driveStart(sim);
-  if (GetParam()) {
+  if (GetParam() == Variant::kNhcLever) {
+    // Position-only GNSS so that the NHC carries weight; the point 0.8 m below the IMU, where the
+    // simulated vehicle's NHC still holds to ~1 cm/s (its roll and pitch rates are small).
+    so.use_velocity = false;
+    so.nhc = true;
+    so.nhc_std = Eigen::Vector2d(0.05, 0.08);
+    so.nhc_p_b_c_b = Eigen::Vector3d(0.0, 0.0, 0.8);
+  }
+  if (GetParam() == Variant::kNonZeroMean) {
     start.sensors.gyro_bias = Eigen::Vector3d(2.0, -1.5, 1.0) * units::kDegPerHourToRadPerSec;
     start.sensors.accel_bias = Eigen::Vector3d(0.3, -0.2, 0.4) * 1e-3 * 9.81;
     so.noise.corr_time = 300.0;
@@ -75,13 +85,19 @@ TEST_P(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
       worst_norm[5], worst_norm[6], worst_norm[7], worst_norm[8], worst_abs.head<3>().maxCoeff(),
       worst_abs.segment<3>(3).maxCoeff(), worst_abs.tail<3>().maxCoeff(), ratio_lo, ratio_hi);
   EXPECT_GT(compared, 590u);
-  EXPECT_LT(worst_norm.maxCoeff(), 0.1);
+  // With the NHC (10 Hz, between the nodes too) the two agree to 0.2 sigma (roll, 1.2e-5 rad), the
+  // same with and without the lever arm (measured); the cause is not isolated (candidates: the
+  // filter's sequential relinearization at each NHC epoch, the interval factor's dropped terms).
+  EXPECT_LT(worst_norm.maxCoeff(), GetParam() == Variant::kNhcLever ? 0.25 : 0.1);
   EXPECT_GT(ratio_lo, 0.98);
   EXPECT_LT(ratio_hi, 1.02);
 }
 
-INSTANTIATE_TEST_SUITE_P(Prior, BatchVsRts, ::testing::Values(false, true),
-                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "NonZeroMean" : "Zero"; });
+INSTANTIATE_TEST_SUITE_P(Prior, BatchVsRts, ::testing::Values(Variant::kZero, Variant::kNonZeroMean, Variant::kNhcLever),
+                         [](const ::testing::TestParamInfo<Variant>& i) {
+                           return i.param == Variant::kZero ? "Zero" : i.param == Variant::kNonZeroMean ? "NonZeroMean"
+                                                                                                     : "NhcLever";
+                         });
 
 }  // namespace
 }  // namespace tandem::smoother

@@ -42,6 +42,11 @@ inline void runFilterAndRts(const sim::SimOutput& sim, const smoother::SmootherO
   o.noise = so.noise;
   o.p_b_a_b = so.p_b_a_b;
   o.use_velocity = so.use_velocity;
+  o.lever_rate_window_s = so.lever_rate_window_s;
+  o.nhc = so.nhc;
+  o.nhc_std = so.nhc_std;
+  o.nhc_p_b_c_b = so.nhc_p_b_c_b;
+  o.nhc_rate_hz = so.nhc_rate_hz;
   ekf::Ekf filter(start ? *start : driveStart(sim), initialCovariance(so.noise), o);
   ekf::RtsRecorder recorder(filter, o.noise, true);
   struct Collect : ekf::FilterObserver {

@@ -47,6 +47,8 @@ struct EkfOptions {
   bool nhc = false;
   double nhc_rate_hz = 10.0;
   Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);
+  // Where the constraint holds (e.g. the rear axle at the ground), relative to the IMU, body FRD [m].
+  Eigen::Vector3d nhc_p_b_c_b = Eigen::Vector3d::Zero();
   // Zero-velocity and zero-angular-rate updates while the IMU window is static
   // (ins::StaticDetector), at zupt_rate_hz; off by default.
   bool zupt = false;
@@ -125,6 +127,8 @@ class Ekf {
   int recent_count_ = 0;
   int recent_head_ = 0;
   void averagedRate(Eigen::Vector3d* w, double* window) const;
+  // The averaged rate for a lever-arm term and its white-noise variance ARW^2 / window.
+  void leverRate(Eigen::Vector3d* w, Eigen::Vector3d* w_var) const;
   int consecutive_rejections_ = 0;
   ins::StaticDetector detector_;
   std::array<double, kMaxMeasDim + 1> gate_threshold_{};  // by measurement dimension

@@ -43,10 +43,18 @@ Measurement gnssMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b,
                             bool use_velocity, double std_scale,
                             const Eigen::Vector3d& w_var = Eigen::Vector3d::Zero());
 
-// Non-holonomic constraint: the body-frame velocity of the IMU has no lateral
-// and vertical component, z = 0 - [R_b_n v]_{y,z}; with C_true = (I + [phi x]) C,
-// v_b,true = v_b + R_b_n dv + R_b_n [v x] phi (Shin 2001, Sect. 4.3; Groves 2013 Sect. 13.3.1).
-Measurement nonHolonomicMeasurement(const NavState& nav, const Eigen::Vector2d& std);
+// Non-holonomic constraint: the body-frame velocity of the point p_b_c_b (where the constraint
+// holds, e.g. the rear axle at the ground; relative to the IMU, body FRD) has no lateral and vertical
+// component, z = 0 - E (R_b_n v + w x l), E = rows y, z; with C_true = (I + [phi x]) C,
+// v_b,true = v_b + R_b_n dv + R_b_n [v x] phi (Shin 2001, Sect. 4.3; Groves 2013 Sect. 13.3.1), and
+// w = (w_meas - b_g) / (1 + s_g) as in the GNSS velocity: H_bg = E [l x], H_sg = E [l x] diag(w).
+// The Earth-rate part of the point's body velocity, -(R_b_n w_ie) x l (< 1e-4 m/s for l < 1.5 m),
+// is dropped, here and in the smoother's NHC factors. std: lateral, vertical [m/s]; w_ib_b the
+// averaged body rate and w_var its white-noise variance, added to R through the lever arm.
+Measurement nonHolonomicMeasurement(const NavState& nav, const Eigen::Vector2d& std,
+                                    const Eigen::Vector3d& p_b_c_b = Eigen::Vector3d::Zero(),
+                                    const Eigen::Vector3d& w_ib_b = Eigen::Vector3d::Zero(),
+                                    const Eigen::Vector3d& w_var = Eigen::Vector3d::Zero());
 
 // Zero-velocity update: z = 0 - v, H = [0 I 0 ...].
 Measurement zeroVelocityMeasurement(const NavState& nav, double std);

@@ -1,9 +1,13 @@
 #pragma once
 // Non-holonomic constraint of a land vehicle at one node (the filter's
-// ekf nhc pseudo-measurement): no lateral and no vertical body velocity at the IMU,
-//   v_b = C^T v_eb_n,   e = [v_b,y / std_lat, v_b,z / std_vert]
-//   de/d[dv, phi] = [E C^T, E C^T [v x]] / std,   E = rows y, z of I.
+// ekf nhc pseudo-measurement, ekf/gnss_measurement.h): no lateral and no vertical
+// body velocity at the point p_b_c_b where the constraint holds (l; 0 = at the IMU),
+//   v_c = C^T v_eb_n + w x l,  w = (w_raw - b_g) / (1 + s_g),  e = U E v_c  (E = rows y, z),
+//   U^T U = R^-1, R = diag(std_lat^2, std_vert^2) + E [l x] diag(w_var) [l x]^T E^T
+//   de/d[dv, phi] = U E [C^T, C^T [v x]],
+//   de/db_g = U E [l x] diag(1 / (1 + s_g)),  de/ds_g = U E [l x] diag(w / (1 + s_g)).
 // (With q (+) phi = Exp(phi) q: C^T -> C^T (I - [phi x]), so d(C^T v)/dphi = C^T [v x].)
+// The Earth-rate part of the point's velocity, -(C^T w_ie) x l, is dropped, as in the filter.
 #include <ceres/sized_cost_function.h>
 
 #include <Eigen/Geometry>
@@ -13,15 +17,29 @@
 
 namespace tandem::factors {
 
-class NonHolonomicFactor final : public ceres::SizedCostFunction<2, kNavAmbient> {
+// The lever-arm part of the constraint: the point l, the raw body rate averaged before the
+// instant and its white-noise variance, and the whitening U of R (above).
+struct NhcLever {
+  NhcLever(const Eigen::Vector2d& std_m_s, const Eigen::Vector3d& p_b_c_b = Eigen::Vector3d::Zero(),
+           const Eigen::Vector3d& w_raw_b = Eigen::Vector3d::Zero(),
+           const Eigen::Vector3d& w_var = Eigen::Vector3d::Zero());
+  // w x l for the sensors s, and U E [l x] diag(1 / (1 + s_g)) / diag(w / (1 + s_g)) into J.
+  Eigen::Vector3d rotation(const preint::SensorVector& s, Eigen::Vector3d* w) const;
+  void sensorJacobian(const preint::SensorVector& s, const Eigen::Vector3d& w,
+                      Eigen::Matrix<double, 2, preint::kSensorDim>* J) const;
+  Eigen::Vector3d lever;
+  Eigen::Vector3d w_raw;
+  Eigen::Matrix2d sqrt_info;
+};
+
+class NonHolonomicFactor final : public ceres::SizedCostFunction<2, kNavAmbient, kSensorDim> {
  public:
-  // std_m_s: lateral, vertical [m/s].
-  explicit NonHolonomicFactor(const Eigen::Vector2d& std_m_s) : weight_(std_m_s.cwiseInverse()) {}
+  explicit NonHolonomicFactor(const NhcLever& lever) : lever_(lever) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
  private:
-  Eigen::Vector2d weight_;  // 1 / std: lateral, vertical
+  NhcLever lever_;
 };
 
 // The same constraint at an instant tau inside the interval after node i (the
@@ -33,18 +51,20 @@ class NonHolonomicFactor final : public ceres::SizedCostFunction<2, kNavAmbient>
 // and v_b = C_w_b^T v_w is frame-invariant, so (w_b = C_i^T w)
 //   v_b(tau) = dR_c^T (C_i^T a + dv_c + w_b x m),  a = v_i + g tau - tau w x v_i,
 //   m = tau dv - dv_tau - 2 dp,  dR_c = dR Exp(J_phi ds),  dv_c = dv + J_v ds,
-//   ds = sensors_i - linearization,  e = E v_b / std  (E = rows y, z).
+//   ds = sensors_i - linearization,  e = U E (v_b + w_ib x l)  (E = rows y, z; U, w_ib as in NonHolonomicFactor).
 // Dropped: (w_ie tau)^2 terms, the sensor Jacobian of the Earth-rate term m (as
 // the IMU residual) and the gravity change along the path.
 // Jacobians (left attitude perturbation, as NonHolonomicFactor):
-//   de/d dv_i  = E dR_c^T C_i^T (I - tau [w x]) / std,
-//   de/d phi_i = E dR_c^T (C_i^T [a x] - [m x] C_i^T [w x]) / std,
-//   de/d ds    = E ([v_b x] Jr(J_phi ds) J_phi + dR_c^T J_v) / std,  de/d dr_i = 0.
+//   de/d dv_i  = U E dR_c^T C_i^T (I - tau [w x]),
+//   de/d phi_i = U E dR_c^T (C_i^T [a x] - [m x] C_i^T [w x]),
+//   de/d ds    = U E ([v_b x] Jr(J_phi ds) J_phi + dR_c^T J_v),  de/d dr_i = 0;
+// plus the lever-arm term w_ib(tau) x l of NonHolonomicFactor with the rate averaged before tau,
+// compensated with sensors_i.
 class IntervalNhcFactor final : public ceres::SizedCostFunction<2, kNavAmbient, kSensorDim> {
  public:
   // `partial`: the preintegration from t_i to the instant; g_n, w_ie_n at node i.
   IntervalNhcFactor(const preint::Preintegration& partial, const Eigen::Vector3d& g_n,
-                    const Eigen::Vector3d& w_ie_n, const Eigen::Vector2d& std_m_s);
+                    const Eigen::Vector3d& w_ie_n, const NhcLever& lever);
   // New increments (after re-integration about a new sensor estimate).
   void setIncrements(const preint::Preintegration& partial);
   double tau() const { return tau_; }
@@ -59,7 +79,7 @@ class IntervalNhcFactor final : public ceres::SizedCostFunction<2, kNavAmbient, 
   Eigen::Matrix<double, 3, kSensorDim> J_v_, J_phi_;
   preint::SensorVector linearization_;
   Eigen::Vector3d g_n_, w_ie_n_;
-  Eigen::Vector2d weight_;  // 1 / std: lateral, vertical
+  NhcLever lever_;
 };
 
 }  // namespace tandem::factors

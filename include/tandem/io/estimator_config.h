@@ -13,6 +13,7 @@
 //     nhc: false                  # non-holonomic constraint (no lateral/vertical body velocity)
 //     nhc_std_m_s: 0.1            # its 1-sigma: one for both, or [lateral, vertical]
 //     nhc_rate_hz: 10             # how often it is applied
+//     nhc_lever_arm_m: [0, 0, 0]  # where it holds (e.g. rear axle at the ground), from the IMU, body FRD
 //     zupt: false                 # zero-velocity + zero-rate updates while the IMU is static
 //     zupt_rate_hz: 1
 //     zupt_std_m_s: 0.02
@@ -41,6 +42,7 @@ struct EkfConfig {
   bool gyrocompass = false;
   bool nhc = false;
   Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);  // lateral, vertical [m/s]
+  Eigen::Vector3d nhc_p_b_c_b = Eigen::Vector3d::Zero();      // constraint point from the IMU, body [m]
   double nhc_rate_hz = 10.0;  // [Hz]
   bool zupt = false;
   double zupt_rate_hz = 1.0;     // [Hz]

@@ -143,6 +143,7 @@ class ChainGraph {
   void addGnssFactors(ChainNode& n, const NodeSpec& spec);
   // The NHC epochs in (prev.t, n.t]: node factor at n.t, interval factors before.
   void addNhcFactors(ChainNode& prev, ChainNode& n, const IntervalData* interval);
+  factors::NhcLever nhcLever(const IntervalData& interval, std::size_t k) const;
   void reintegrateNhc(ChainNode& n, const preint::SensorVector& sensors);
   void createGnssFactors(ChainNode& n, const NodeSpec& spec);
   void activate(GnssFactorState& g, double* nav, double* sensors);

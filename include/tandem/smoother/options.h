@@ -31,6 +31,7 @@ struct SmootherOptions {
   // (at least std), the same information per second as the filter's.
   bool nhc = false;
   Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);  // lateral, vertical [m/s]
+  Eigen::Vector3d nhc_p_b_c_b = Eigen::Vector3d::Zero();      // constraint point from the IMU, body [m]
   double nhc_rate_hz = 10.0;  // [Hz]
 
   // Nodes: at every GNSS epoch; while GNSS is missing, one every outage_node_spacing_s.
