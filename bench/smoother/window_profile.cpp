@@ -1,7 +1,8 @@
 // Profiles the sliding-window smoother on the filter's 600 s simulated drive:
 // per-node solve time (mean, median, 95th percentile, max) and iterations,
-// and the whole run. Arguments: grade [window_s [max_iterations [pos|posvel
-// [function_tolerance]]]].
+// and the whole run, best of `repeats` runs (single runs on a shared machine
+// vary by up to ~40 %: CPU frequency). Arguments: grade [window_s
+// [max_iterations [pos|posvel [function_tolerance [repeats (3)]]]]].
 #include <malloc.h>
 
 #include <algorithm>
@@ -31,14 +32,29 @@ int main(int argc, char** argv) {
   if (argc > 2) so.window_s = std::stod(argv[2]);
   if (argc > 3) so.window_max_iterations = std::stoi(argv[3]);
   if (argc > 5) so.window_function_tolerance = std::stod(argv[5]);
+  const int repeats = argc > 6 ? std::max(1, std::stoi(argv[6])) : 3;
   std::vector<NavState> lag_nav, rt_nav;
-  lag_nav.reserve(sim.value().imu_measured.size());
-  rt_nav.reserve(sim.value().imu_measured.size());
-  const smoother::WindowStats st = smoother::runWindow(
-      sim.value().imu_measured, sim.value().gnss, tandem::testing::driveStart(sim.value()),
-      tandem::testing::initialCovariance(so.noise), so,
-      [&](const ekf::FilterState& s, const ekf::StateMatrix&) { lag_nav.push_back(s.nav); },
-      [&](const ekf::FilterState& s, const ekf::StateMatrix&) { rt_nav.push_back(s.nav); });
+  smoother::WindowStats st;
+  std::vector<double> per_node_ms;
+  for (int r = 0; r < repeats; ++r) {
+    std::vector<NavState> lag, rt;
+    lag.reserve(sim.value().imu_measured.size());
+    rt.reserve(sim.value().imu_measured.size());
+    const smoother::WindowStats run = smoother::runWindow(
+        sim.value().imu_measured, sim.value().gnss, tandem::testing::driveStart(sim.value()),
+        tandem::testing::initialCovariance(so.noise), so,
+        [&](const ekf::FilterState& s, const ekf::StateMatrix&) { lag.push_back(s.nav); },
+        [&](const ekf::FilterState& s, const ekf::StateMatrix&) { rt.push_back(s.nav); });
+    per_node_ms.push_back(1e3 * run.total_s / run.nodes);
+    if (r == 0 || run.total_s < st.total_s) {
+      st = run;
+      lag_nav = std::move(lag);
+      rt_nav = std::move(rt);
+    }
+  }
+  std::printf("runs (ms CPU per node, whole run):");
+  for (double ms : per_node_ms) std::printf(" %.3f", ms);
+  std::printf("; best of %d below\n", repeats);
   const std::size_t lagged = lag_nav.size(), realtime = rt_nav.size();
   std::vector<double> t = st.node_solve_s;
   std::sort(t.begin(), t.end());
