@@ -85,9 +85,10 @@ TEST_P(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
       worst_norm[5], worst_norm[6], worst_norm[7], worst_norm[8], worst_abs.head<3>().maxCoeff(),
       worst_abs.segment<3>(3).maxCoeff(), worst_abs.tail<3>().maxCoeff(), ratio_lo, ratio_hi);
   EXPECT_GT(compared, 590u);
-  // With the NHC (10 Hz, between the nodes too) the two agree to 0.2 sigma (roll, 1.2e-5 rad), the
-  // same with and without the lever arm (measured); the cause is not isolated (candidates: the
-  // filter's sequential relinearization at each NHC epoch, the interval factor's dropped terms).
+  // The NHC variant runs with position-only GNSS: there the two agree to 0.2 sigma (roll, 1.2e-5 rad),
+  // and so they do without any NHC, or with it only at the nodes (measured: 0.197 / 0.200 sigma) —
+  // the extra 0.1 sigma comes with the weaker attitude observability of position-only GNSS, not
+  // from the NHC factors or their lever arm.
   EXPECT_LT(worst_norm.maxCoeff(), GetParam() == Variant::kNhcLever ? 0.25 : 0.1);
   EXPECT_GT(ratio_lo, 0.98);
   EXPECT_LT(ratio_hi, 1.02);
