@@ -5,6 +5,7 @@
 
 #include "tandem/core/units.h"
 #include "tandem/io/calib_io.h"
+#include "yaml_fields.h"
 
 namespace tandem::io {
 namespace {
@@ -34,14 +35,9 @@ Result<Eigen::Vector3d> driftVector(const YAML::Node& drift, const std::string& 
 }  // namespace
 
 Result<InRunInstability> readAllanInstability(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    return fileError(path, 0, "cannot open the allan report");
-  } catch (const YAML::ParserException& e) {
-    return fileError(path, e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax error: " + e.msg);
-  }
+  const Result<YAML::Node> loaded = detail::loadYamlFile(path, "allan report");
+  if (!loaded) return loaded.error();
+  const YAML::Node& root = loaded.value();
   const YAML::Node drift = root["drift"];
   if (!drift.IsMap()) {
     return fileError(path, 0, "no drift block (expected the allan.yaml of tandem calib allan)");

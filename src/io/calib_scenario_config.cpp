@@ -23,16 +23,6 @@ using detail::Need;
 using detail::Sign;
 using detail::YamlFields;
 
-Result<YAML::Node> loadYaml(const std::string& path) {
-  try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    return fileError(path, 0, "cannot open the scenario file");
-  } catch (const YAML::Exception& e) {
-    return fileError(path, e.mark.is_null() ? 0 : e.mark.line + 1, e.msg);
-  }
-}
-
 std::optional<ScenarioKind> kindFromName(const std::string& name) {
   for (ScenarioKind k : {ScenarioKind::kDrive, ScenarioKind::kStatic, ScenarioKind::kRateTable,
                          ScenarioKind::kMultiPosition}) {
@@ -275,7 +265,7 @@ const sim::LogCommon& CalibScenario::common() const {
 }
 
 Result<ScenarioKind> loadScenarioKind(const std::string& path) {
-  auto root = loadYaml(path);
+  auto root = detail::loadYamlFile(path, "scenario file");
   if (!root) return root.error();
   const YAML::Node& node = root.value();
   if (!node.IsMap() || !node["kind"]) return ScenarioKind::kDrive;
@@ -291,7 +281,7 @@ Result<ScenarioKind> loadScenarioKind(const std::string& path) {
 }
 
 Result<CalibScenario> loadCalibScenario(const std::string& path) {
-  auto root = loadYaml(path);
+  auto root = detail::loadYamlFile(path, "scenario file");
   if (!root) return root.error();
   YamlFields fields(path);
   CalibScenario scenario;

@@ -165,14 +165,9 @@ void parseTandemDialect(const YAML::Node& root, YamlFields& f, RunConfig& config
 }  // namespace detail
 
 Result<RunConfig> loadRunConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    return fileError(path, 0, "cannot open the config file");
-  } catch (const YAML::ParserException& e) {
-    return fileError(path, e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax error: " + e.msg);
-  }
+  const Result<YAML::Node> loaded = detail::loadYamlFile(path, "config file");
+  if (!loaded) return loaded.error();
+  const YAML::Node& root = loaded.value();
   if (!root.IsDefined() || root.IsNull()) {
     return fileError(path, 0, "empty config (expected a map with at least imu.file and imu.rate_hz)");
   }

@@ -10,12 +10,9 @@ namespace tandem::io {
 Result<EkfConfig> loadEkfConfig(const RunConfig& config) {
   EkfConfig out;
   if (config.reserved_sections.count("ekf") == 0) return out;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(config.source_path);
-  } catch (const YAML::Exception& e) {
-    return fileError(config.source_path, e.mark.line + 1, e.msg);
-  }
+  const Result<YAML::Node> loaded = detail::loadYamlFile(config.source_path, "config file");
+  if (!loaded) return loaded.error();
+  const YAML::Node& root = loaded.value();
   const YAML::Node ekf = root["ekf"];
   detail::YamlFields f(config.source_path);
   const std::string s = "ekf";

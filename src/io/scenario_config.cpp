@@ -334,14 +334,9 @@ void readScenario(const YAML::Node& root, YamlFields& f, sim::Scenario& s, Segme
 }  // namespace
 
 Result<sim::Scenario> loadScenario(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    return fileError(path, 0, "cannot open the scenario file");
-  } catch (const YAML::Exception& e) {
-    return fileError(path, e.mark.is_null() ? 0 : e.mark.line + 1, e.msg);
-  }
+  const Result<YAML::Node> loaded = detail::loadYamlFile(path, "scenario file");
+  if (!loaded) return loaded.error();
+  const YAML::Node& root = loaded.value();
   YamlFields fields(path);
   sim::Scenario scenario;
   SegmentLines lines;

@@ -27,12 +27,9 @@ bool wholeNumber(detail::YamlFields& f, const YAML::Node& section, const char* k
 Result<SmootherConfig> loadSmootherConfig(const RunConfig& config) {
   SmootherConfig out;
   if (config.reserved_sections.count("smoother") == 0) return out;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(config.source_path);
-  } catch (const YAML::Exception& e) {
-    return fileError(config.source_path, e.mark.line + 1, e.msg);
-  }
+  const Result<YAML::Node> loaded = detail::loadYamlFile(config.source_path, "config file");
+  if (!loaded) return loaded.error();
+  const YAML::Node& root = loaded.value();
   const YAML::Node sm = root["smoother"];
   detail::YamlFields f(config.source_path);
   const std::string s = "smoother";

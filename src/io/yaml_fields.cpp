@@ -213,4 +213,14 @@ bool YamlFields::choice(const YAML::Node& map, const std::string& section, const
   return false;
 }
 
+Result<YAML::Node> loadYamlFile(const std::string& path, const std::string& what) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    return fileError(path, 0, "cannot open the " + what);
+  } catch (const YAML::Exception& e) {
+    return fileError(path, e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax error: " + e.msg);
+  }
+}
+
 }  // namespace tandem::io::detail

@@ -75,4 +75,8 @@ class YamlFields {
 // "imu.rate_hz" / "rate_hz".
 std::string qualified(const std::string& section, const char* key);
 
+// Parses a YAML file; errors "path: cannot open the <what>" and
+// "path:line: YAML syntax error: ...".
+Result<YAML::Node> loadYamlFile(const std::string& path, const std::string& what);
+
 }  // namespace tandem::io::detail
