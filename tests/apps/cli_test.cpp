@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "commands/eval_command.h"
 #include "commands/run_command.h"
@@ -40,6 +41,15 @@ fs::path simulatedCase(const fs::path& dir) {
   return dir / "data";
 }
 
+// `tandem run` on the simulated case's config with these estimators, writing to out_dir.
+RunOptions runOn(const fs::path& data, std::vector<std::string> estimators, const fs::path& out_dir) {
+  RunOptions run;
+  run.config_path = (data / "config.yaml").string();
+  run.estimators = std::move(estimators);
+  run.out_dir = out_dir.string();
+  return run;
+}
+
 // The simulator can inject axis misalignment, which no estimator models: it says so on stderr.
 TEST(Cli, SimWarnsAboutMisalignmentTheEstimatorsDoNotModel) {
   const TempDir tmp;
@@ -72,10 +82,7 @@ TEST(Cli, SimRunEvalEndToEnd) {
     EXPECT_TRUE(fs::exists(data / f)) << f;
   }
   std::ostringstream out, err;
-  RunOptions run;
-  run.config_path = (data / "config.yaml").string();
-  run.estimators = {"ins", "ekf", "rts"};
-  run.out_dir = (dir / "out").string();
+  RunOptions run = runOn(data, {"ins", "ekf", "rts"}, dir / "out");
   ASSERT_EQ(runCommand(run, out, err), 0) << err.str();
   EXPECT_TRUE(err.str().empty()) << err.str();
   const std::string header = readAll(dir / "out" / "rts.csv").substr(0, 300);
@@ -98,10 +105,7 @@ TEST(Cli, WindowWritesTheLaggedAndTheCausalStream) {
   const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   std::ostringstream out, err;
-  RunOptions run;
-  run.config_path = (data / "config.yaml").string();
-  run.estimators = {"window"};
-  run.out_dir = (dir / "out").string();
+  RunOptions run = runOn(data, {"window"}, dir / "out");
   ASSERT_EQ(runCommand(run, out, err), 0) << err.str();
   for (const char* f : {"window.csv", "window_rt.csv"}) {
     const std::string text = readAll(dir / "out" / f);
@@ -115,10 +119,7 @@ TEST(Cli, NavWritesTheEstimatesAsI2navFilesToo) {
   const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   std::ostringstream out, err;
-  RunOptions run;
-  run.config_path = (data / "config.yaml").string();
-  run.estimators = {"ins", "ekf"};
-  run.out_dir = (dir / "out").string();
+  RunOptions run = runOn(data, {"ins", "ekf"}, dir / "out");
   run.nav = true;
   run.gps_week = 2100;
   ASSERT_EQ(runCommand(run, out, err), 0) << err.str();
@@ -167,10 +168,7 @@ TEST(Cli, MissingInputFileIsAnErrorAndNothingIsWritten) {
   const fs::path data = simulatedCase(dir);
   fs::remove(data / "imu.txt");
   std::ostringstream out, err;
-  RunOptions run;
-  run.config_path = (data / "config.yaml").string();
-  run.estimators = {"ekf"};
-  run.out_dir = (dir / "out").string();
+  RunOptions run = runOn(data, {"ekf"}, dir / "out");
   EXPECT_EQ(runCommand(run, out, err), 1);
   EXPECT_NE(err.str().find("imu.txt"), std::string::npos) << err.str();
   EXPECT_FALSE(fs::exists(dir / "out" / "ekf.csv"));
@@ -181,10 +179,7 @@ TEST(Cli, BadOutageSpecIsAUsageError) {
   const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);
   std::ostringstream out, err;
-  RunOptions run;
-  run.config_path = (data / "config.yaml").string();
-  run.estimators = {"ekf"};
-  run.out_dir = (dir / "out").string();
+  RunOptions run = runOn(data, {"ekf"}, dir / "out");
   run.periodic_outages = "10:20";
   EXPECT_EQ(runCommand(run, out, err), 2);
   EXPECT_NE(err.str().find("START:LENGTH:PERIOD"), std::string::npos) << err.str();
@@ -201,10 +196,7 @@ TEST(Cli, RefusesToOverwriteAnInput) {
   std::ofstream(data / "config.yaml") << config;
   const std::string before = readAll(data / "ekf.csv");
   std::ostringstream out, err;
-  RunOptions run;
-  run.config_path = (data / "config.yaml").string();
-  run.estimators = {"ekf"};
-  run.out_dir = data.string();
+  RunOptions run = runOn(data, {"ekf"}, data);
   EXPECT_EQ(runCommand(run, out, err), 1);
   EXPECT_NE(err.str().find("refusing to overwrite an input"), std::string::npos) << err.str();
   EXPECT_EQ(readAll(data / "ekf.csv"), before);
