@@ -34,19 +34,13 @@ TEST_P(OutageDrive, SmoothersBridgeOutages) {
   const auto t0 = std::chrono::steady_clock::now();
   const BatchResult batch = runBatch(sim.imu_measured, sim.gnss, testing::driveStart(sim),
                                      testing::initialCovariance(so.noise), so);
-  const auto collect = [](testing::Trajectory& t) {
-    return [&t](const ekf::FilterState& s, const ekf::StateMatrix& P) {
-      t.nav.push_back(s.nav);
-      t.var.push_back(P.diagonal().head<ekf::kNavDim>());
-    };
-  };
   testing::Trajectory b, w, wrt;
-  emitBatchOutput(batch, collect(b));
+  emitBatchOutput(batch, testing::collectInto(b));
   const double batch_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const WindowStats ws =
       runWindow(sim.imu_measured, sim.gnss, testing::driveStart(sim),
-                testing::initialCovariance(so.noise), so, collect(w), collect(wrt));
+                testing::initialCovariance(so.noise), so, testing::collectInto(w), testing::collectInto(wrt));
   ASSERT_EQ(b.nav.size(), ekf_out.nav.size());
   ASSERT_EQ(w.nav.size(), ekf_out.nav.size());
   ASSERT_EQ(wrt.nav.size(), ekf_out.nav.size());

@@ -63,15 +63,9 @@ TEST_P(PeerGnss, BatchWithThePeersInformation) {
     const BatchResult batch = runBatch(sim.imu_measured, sim.gnss, testing::driveStart(sim),
                                        testing::initialCovariance(so.noise), so);
     EXPECT_TRUE(batch.stats.converged) << "seed " << seed;
-    const auto collect = [](testing::Trajectory& out) {
-      return [&out](const ekf::FilterState& s, const ekf::StateMatrix& P) {
-        out.nav.push_back(s.nav);
-        out.var.push_back(P.diagonal().head<ekf::kNavDim>());
-      };
-    };
-    emitBatchOutput(batch, collect(t[4]));
+    emitBatchOutput(batch, testing::collectInto(t[4]));
     runWindow(sim.imu_measured, sim.gnss, testing::driveStart(sim), testing::initialCovariance(so.noise), so,
-              collect(t[2]), collect(t[3]));
+              testing::collectInto(t[2]), testing::collectInto(t[3]));
     std::printf("[%s %s seed %d, GNSS %.2f m] outage RMS of max h error:", imu::gradeName(grade), what, seed,
                 gnssStd().x());
     for (std::size_t k = 0; k < t.size(); ++k) {

@@ -68,10 +68,7 @@ TEST_P(SeedStudy, BatchIsAtTheModelOptimum) {
     const BatchResult batch = runBatch(sim.imu_measured, sim.gnss, testing::driveStart(sim),
                                        testing::initialCovariance(so.noise), so);
     EXPECT_TRUE(batch.stats.converged) << "seed " << seed;
-    emitBatchOutput(batch, [&b](const ekf::FilterState& s, const ekf::StateMatrix& P) {
-      b.nav.push_back(s.nav);
-      b.var.push_back(P.diagonal().head<ekf::kNavDim>());
-    });
+    emitBatchOutput(batch, testing::collectInto(b));
     for (auto [tally, traj] : {std::pair<Tally*, const testing::Trajectory*>{&ekf_t, &ekf_out},
                                {&rts_t, &rts_out},
                                {&batch_t, &b}}) {

@@ -34,6 +34,14 @@ struct Trajectory {
   std::vector<NavVariance> var;
 };
 
+// A smoother output callback that appends each state and its navigation variances to t.
+inline auto collectInto(Trajectory& t) {
+  return [&t](const ekf::FilterState& s, const ekf::StateMatrix& P) {
+    t.nav.push_back(s.nav);
+    t.var.push_back(P.diagonal().head<ekf::kNavDim>());
+  };
+}
+
 // The filter (feedback) and its RTS pass, outputs at every IMU epoch.
 inline void runFilterAndRts(const sim::SimOutput& sim, const smoother::SmootherOptions& so,
                             Trajectory* ekf_out, Trajectory* rts_out,
