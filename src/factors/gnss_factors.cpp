@@ -42,9 +42,8 @@ bool GnssVelocityFactor::Evaluate(double const* const* parameters, double* resid
                                   double** jacobians) const {
   const NavState nav = navFromBlock(parameters[0]);
   const Eigen::Map<const preint::SensorVector> s(parameters[1]);
-  const Eigen::Vector3d inv_scale =
-      (Eigen::Vector3d::Ones() + s.segment<3>(preint::kGyroScale)).cwiseInverse();
-  const Eigen::Vector3d w = (w_raw_ - s.segment<3>(preint::kGyroBias)).cwiseProduct(inv_scale);
+  const preint::CompensatedRate rate = preint::compensateRate(w_raw_, s);
+  const Eigen::Vector3d& w = rate.w;
   const Eigen::Matrix3d C = nav.q_n_b.toRotationMatrix();
   const Eigen::Vector3d lever_n = C * lever_;
   const Eigen::Vector3d w_ie = geodesy::earthRateNed(nav.p_llh.x());
@@ -62,8 +61,8 @@ bool GnssVelocityFactor::Evaluate(double const* const* parameters, double* resid
     Eigen::Map<Eigen::Matrix<double, 3, kSensorDim, Eigen::RowMajor>> J(jacobians[1]);
     J.setZero();
     const Eigen::Matrix3d UCL = sqrt_info_ * C * skew(lever_);
-    J.block<3, 3>(0, preint::kGyroBias) = UCL * inv_scale.asDiagonal();
-    J.block<3, 3>(0, preint::kGyroScale) = UCL * w.cwiseProduct(inv_scale).asDiagonal();
+    J.block<3, 3>(0, preint::kGyroBias) = UCL * rate.inv_scale.asDiagonal();
+    J.block<3, 3>(0, preint::kGyroScale) = UCL * w.cwiseProduct(rate.inv_scale).asDiagonal();
   }
   return true;
 }

@@ -14,20 +14,11 @@ NhcLever::NhcLever(const Eigen::Vector2d& std_m_s, const Eigen::Vector3d& p_b_c_
   sqrt_info = sqrtInformation<2>(R);
 }
 
-Eigen::Vector3d NhcLever::rotation(const preint::SensorVector& s, Eigen::Vector3d* w) const {
-  const Eigen::Vector3d inv_scale =
-      (Eigen::Vector3d::Ones() + s.segment<3>(preint::kGyroScale)).cwiseInverse();
-  *w = (w_raw - s.segment<3>(preint::kGyroBias)).cwiseProduct(inv_scale);
-  return w->cross(lever);
-}
-
-void NhcLever::sensorJacobian(const preint::SensorVector& s, const Eigen::Vector3d& w,
+void NhcLever::sensorJacobian(const preint::CompensatedRate& r,
                               Eigen::Matrix<double, 2, preint::kSensorDim>* J) const {
-  const Eigen::Vector3d inv_scale =
-      (Eigen::Vector3d::Ones() + s.segment<3>(preint::kGyroScale)).cwiseInverse();
   const Eigen::Matrix<double, 2, 3> UEL = sqrt_info * skew(lever).bottomRows<2>();
-  J->block<2, 3>(0, preint::kGyroBias) += UEL * inv_scale.asDiagonal();
-  J->block<2, 3>(0, preint::kGyroScale) += UEL * w.cwiseProduct(inv_scale).asDiagonal();
+  J->block<2, 3>(0, preint::kGyroBias) += UEL * r.inv_scale.asDiagonal();
+  J->block<2, 3>(0, preint::kGyroScale) += UEL * r.w.cwiseProduct(r.inv_scale).asDiagonal();
 }
 
 bool NonHolonomicFactor::Evaluate(double const* const* parameters, double* residuals,
@@ -35,8 +26,8 @@ bool NonHolonomicFactor::Evaluate(double const* const* parameters, double* resid
   const NavState nav = navFromBlock(parameters[0]);
   const Eigen::Map<const preint::SensorVector> s(parameters[1]);
   const Eigen::Matrix3d C_T = nav.q_n_b.toRotationMatrix().transpose();
-  Eigen::Vector3d w;
-  const Eigen::Vector3d v_c = C_T * nav.v_eb_n + lever_.rotation(s, &w);
+  const preint::CompensatedRate rate = preint::compensateRate(lever_.w_raw, s);
+  const Eigen::Vector3d v_c = C_T * nav.v_eb_n + rate.w.cross(lever_.lever);
   Eigen::Map<Eigen::Vector2d>{residuals} = lever_.sqrt_info * v_c.tail<2>();
   if (jacobians == nullptr) return true;
   if (jacobians[0] != nullptr) {
@@ -48,7 +39,7 @@ bool NonHolonomicFactor::Evaluate(double const* const* parameters, double* resid
   }
   if (jacobians[1] != nullptr) {
     Eigen::Matrix<double, 2, kSensorDim> J = Eigen::Matrix<double, 2, kSensorDim>::Zero();
-    lever_.sensorJacobian(s, w, &J);
+    lever_.sensorJacobian(rate, &J);
     Eigen::Map<Eigen::Matrix<double, 2, kSensorDim, Eigen::RowMajor>>{jacobians[1]} = J;
   }
   return true;
@@ -83,8 +74,8 @@ bool IntervalNhcFactor::Evaluate(double const* const* parameters, double* residu
   const Eigen::Vector3d a = nav.v_eb_n + tau_ * g_n_ - tau_ * w_ie_n_.cross(nav.v_eb_n);
   const Eigen::Vector3d w_b = C_T * w_ie_n_;
   const Eigen::Vector3d v_b = dR_c_T * (C_T * a + dv_c + w_b.cross(earth_terms_));
-  Eigen::Vector3d w;
-  const Eigen::Vector3d v_c = v_b + lever_.rotation(sensors, &w);
+  const preint::CompensatedRate rate = preint::compensateRate(lever_.w_raw, sensors);
+  const Eigen::Vector3d v_c = v_b + rate.w.cross(lever_.lever);
   Eigen::Map<Eigen::Vector2d>{residuals} = lever_.sqrt_info * v_c.tail<2>();
   if (jacobians == nullptr) return true;
   if (jacobians[0] != nullptr) {
@@ -100,7 +91,7 @@ bool IntervalNhcFactor::Evaluate(double const* const* parameters, double* residu
     const Eigen::Matrix<double, 3, kSensorDim> J3 =
         skew(v_b) * rightJacobianSO3(theta) * J_phi_ + dR_c_T * J_v_;
     Eigen::Matrix<double, 2, kSensorDim> J = lever_.sqrt_info * J3.bottomRows<2>();
-    lever_.sensorJacobian(sensors, w, &J);
+    lever_.sensorJacobian(rate, &J);
     Eigen::Map<Eigen::Matrix<double, 2, kSensorDim, Eigen::RowMajor>>{jacobians[1]} = J;
   }
   return true;

@@ -23,10 +23,9 @@ struct NhcLever {
   NhcLever(const Eigen::Vector2d& std_m_s, const Eigen::Vector3d& p_b_c_b = Eigen::Vector3d::Zero(),
            const Eigen::Vector3d& w_raw_b = Eigen::Vector3d::Zero(),
            const Eigen::Vector3d& w_var = Eigen::Vector3d::Zero());
-  // w x l for the sensors s, and U E [l x] diag(1 / (1 + s_g)) / diag(w / (1 + s_g)) into J.
-  Eigen::Vector3d rotation(const preint::SensorVector& s, Eigen::Vector3d* w) const;
-  void sensorJacobian(const preint::SensorVector& s, const Eigen::Vector3d& w,
-                      Eigen::Matrix<double, 2, preint::kSensorDim>* J) const;
+  // Adds d(U E (w x l))/d[b_g, s_g] = U E [l x] diag(1 / (1 + s_g)), U E [l x] diag(w / (1 + s_g))
+  // for the rate compensated with preint::compensateRate(w_raw, s).
+  void sensorJacobian(const preint::CompensatedRate& r, Eigen::Matrix<double, 2, preint::kSensorDim>* J) const;
   Eigen::Vector3d lever;
   Eigen::Vector3d w_raw;
   Eigen::Matrix2d sqrt_info;

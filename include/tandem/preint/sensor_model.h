@@ -33,4 +33,17 @@ inline imu::ImuSample compensate(const imu::ImuSample& raw, const SensorVector& 
   return imu::compensate(raw, e);
 }
 
+// A raw body rate through the same model, w = (w_raw - b_g) / (1 + s_g), with inv_scale = 1 / (1 + s_g):
+// dw/db_g = -diag(inv_scale), dw/ds_g = -diag(w * inv_scale) (for the lever-arm factors).
+struct CompensatedRate {
+  Eigen::Vector3d w;
+  Eigen::Vector3d inv_scale;
+};
+inline CompensatedRate compensateRate(const Eigen::Vector3d& w_raw, const SensorVector& s) {
+  CompensatedRate r;
+  r.inv_scale = (Eigen::Vector3d::Ones() + s.segment<3>(kGyroScale)).cwiseInverse();
+  r.w = (w_raw - s.segment<3>(kGyroBias)).cwiseProduct(r.inv_scale);
+  return r;
+}
+
 }  // namespace tandem::preint
