@@ -32,9 +32,7 @@ endif()
 # Modules in dependency order (each one may only use modules listed before it).
 set(TANDEM_MODULES core geodesy imu ins calib ekf preint factors smoother sim io eval)
 foreach(module ${TANDEM_MODULES})
-  if(EXISTS ${CMAKE_SOURCE_DIR}/src/${module}/CMakeLists.txt)
-    add_subdirectory(src/${module})
-  endif()
+  add_subdirectory(src/${module})
 endforeach()
 
 add_subdirectory(apps)

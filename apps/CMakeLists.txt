@@ -6,21 +6,14 @@ add_library(tandem_apps_lib STATIC
   commands/estimate_columns.cpp commands/filter_estimators.cpp
   commands/compare_estimators.cpp commands/compare_command.cpp commands/compare_outputs.cpp
   commands/compare_progress.cpp commands/outage_study_command.cpp
-  commands/calib_command.cpp)
+  commands/calib_command.cpp commands/smoother_estimators.cpp)
 target_include_directories(tandem_apps_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tandem_apps_lib PUBLIC tandem::ekf tandem::io tandem::sim tandem::eval tandem::calib)
+target_link_libraries(tandem_apps_lib PUBLIC tandem::ekf tandem::smoother tandem::io tandem::sim tandem::eval
+                                             tandem::calib)
 target_compile_options(tandem_apps_lib PRIVATE -Wall -Wextra)
 # Where the CLI finds scripts/plot_*.py (TANDEM_SCRIPTS_DIR in the environment overrides it).
 target_compile_definitions(tandem_apps_lib PRIVATE TANDEM_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
 target_link_libraries(tandem_apps_lib PUBLIC Threads::Threads)
-# The Ceres smoothers (window, window_rt, batch) join the registry of compare/outage/run when their
-# module and wiring are in the tree (commands/compare_estimators.cpp, commands/run_command.cpp).
-if(TARGET tandem::smoother AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/commands/smoother_estimators.cpp)
-  target_sources(tandem_apps_lib PRIVATE commands/smoother_estimators.cpp)
-  target_link_libraries(tandem_apps_lib PUBLIC tandem::smoother)
-  target_compile_definitions(tandem_apps_lib PRIVATE TANDEM_HAVE_SMOOTHER=1)
-endif()
-
 add_executable(tandem tandem_main.cpp)
 target_link_libraries(tandem PRIVATE tandem_apps_lib CLI11::CLI11)
 target_compile_options(tandem PRIVATE -Wall -Wextra)

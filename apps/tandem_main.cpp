@@ -1,6 +1,8 @@
 // tandem: the command-line front end. Parses arguments and dispatches; all the
 // work is in the libraries (see apps/commands/ for the wiring).
 #include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstring>
 #include <iostream>
 
 #include "commands/calib_command.h"
@@ -9,8 +11,44 @@
 #include "commands/outage_study_command.h"
 #include "commands/run_command.h"
 #include "commands/sim_command.h"
+#include "tandem/io/pending_files.h"
+
+namespace {
+
+// SIGINT/SIGTERM/SIGHUP: remove the temporaries of the files being written (final names are only ever
+// complete), then die of the same signal as without the handler.
+extern "C" void removeTemporariesAndReraise(int signal_number) {
+  tandem::io::removePendingTemporaries();
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
+}
+
+void installSignalCleanup() {
+  struct sigaction action;
+  std::memset(&action, 0, sizeof action);
+  action.sa_handler = removeTemporariesAndReraise;
+  sigemptyset(&action.sa_mask);
+  for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &action, nullptr);
+}
+
+constexpr const char* kCommands[] = {"run", "sim", "eval", "compare", "outage", "calib"};
+
+// An unknown first word is a mistyped command, not a missing one (CLI11 would say "A subcommand is required").
+bool unknownCommand(int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-' || argv[1][0] == '\0') return false;
+  for (const char* c : kCommands) {
+    if (std::strcmp(argv[1], c) == 0) return false;
+  }
+  std::cerr << "tandem: unknown command '" << argv[1] << "' (expected run, sim, eval, compare, outage or calib; "
+            << "see tandem --help)\n";
+  return true;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
+  installSignalCleanup();
+  if (unknownCommand(argc, argv)) return 2;
   CLI::App app{"Tandem: GNSS/INS navigation - strapdown mechanization, Kalman filtering and smoothing"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "tandem 0.1.0");
@@ -139,7 +177,13 @@ int main(int argc, char** argv) {
   calib_mp_cmd->add_option("--allan", calib_mp.allan_yaml,
       "allan.yaml of the same unit: adds imu.noise bias prior stds (calibration + in-run change)");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version print and exit 0; every usage error is exit 2 (README), not CLI11's own codes.
+    const int cli_code = app.exit(e);
+    return cli_code == 0 ? 0 : 2;
+  }
   compare.plots = !compare_no_plots;
   study.plots = !study_no_plots;
   try {

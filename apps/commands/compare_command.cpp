@@ -1,5 +1,6 @@
 #include "commands/compare_command.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <ostream>
@@ -46,16 +47,6 @@ void printTable(const std::vector<ScoredEstimator>& scored, std::ostream& out) {
                   m.outage_max_h_rms_m, m.aided_pos_rms_h_m, m.run_time_s);
     out << line;
   }
-}
-
-Status checkOutageSpecs(const CompareOptions& o) {
-  for (const std::string& spec : o.outages_at) {
-    if (auto i = eval::parseAbsoluteOutage(spec); !i) return i.error();
-  }
-  if (!o.periodic_outages.empty()) {
-    if (auto p = eval::parsePeriodicOutages(o.periodic_outages); !p) return p.error();
-  }
-  return Ok{};
 }
 
 std::string outageSpecText(const CompareOptions& o) {
@@ -164,7 +155,7 @@ Status writeNumbers(const std::string& dir, const std::vector<std::string>& inpu
     if (!p) return p.error();
     paths.push_back(p.value());
   }
-  if (Status st = writePlotData(dir, scored, ref, cc, rate_hz); !st) return st;
+  if (Status st = writePlotData(dir, scored, ref, cc, rate_hz, inputs); !st) return st;
   if (Status st = io::writeTextFile(paths[0], eval::metricsJson(ctx)); !st) return st;
   if (Status st = io::writeTextFile(paths[1], eval::runJson(ctx)); !st) return st;
   return io::writeTextFile(paths[2], eval::kmlText(compareKml(ctx.title, scored, ref, cc, ctx.time_origin_s)));
@@ -180,7 +171,11 @@ int compareCommand(const CompareOptions& options, std::ostream& out, std::ostrea
   };
   auto names = resolveEstimators(options.estimators);
   if (!names) return fail(2, names.error().message);
-  if (Status st = checkOutageSpecs(options); !st) return fail(2, st.error().message);
+  if (!std::isfinite(options.series_rate_hz) || options.series_rate_hz < 0.0) {
+    return fail(2, "--series-rate " + std::to_string(options.series_rate_hz) +
+                       ": expected a finite rate >= 0 Hz (0 = every epoch)");
+  }
+  if (Status st = checkOutageSpecs(options.periodic_outages, options.outages_at); !st) return fail(2, st.error().message);
   auto c = loadCompareCase(options.config_path, options.periodic_outages, options.outages_at);
   if (!c) return fail(1, c.error().message);
   const CompareCase& cc = c.value();
@@ -194,6 +189,10 @@ int compareCommand(const CompareOptions& options, std::ostream& out, std::ostrea
   if (!options.reference_path.empty()) inputs.push_back(options.reference_path);
   auto report_path = outputPath(out_dir, "report.md", inputs);
   if (!report_path) return fail(1, report_path.error().message);
+  for (const std::string& name : {std::string("metrics.json"), std::string("compare_run.json"), std::string("tracks.kml")}) {
+    if (auto p = outputPath(out_dir, name, inputs); !p) return fail(1, p.error().message);
+  }
+  if (auto p = plotDataPaths(out_dir, names.value(), inputs); !p) return fail(1, p.error().message);
   out << "compare: " << names.value().size() << " estimators, " << cc.outages.size() << " outages, "
       << cc.withheld.size() << " of " << cc.all_gnss.size() << " GNSS epochs withheld from all\n";
 
@@ -211,8 +210,20 @@ int compareCommand(const CompareOptions& options, std::ostream& out, std::ostrea
     scored.push_back(std::move(s));
   }
   printTable(scored, out);
+  bool any_scored = false;
+  for (const ScoredEstimator& s : scored) any_scored = any_scored || s.metrics.whole.stats.count > 0;
+  std::vector<std::string> warnings = cc.inputs.warnings;
+  if (!any_scored && !scored.empty()) {
+    if (!options.reference_path.empty()) {
+      return fail(1, options.reference_path + ": no epoch of any estimate is covered by the reference (another "
+                     "dataset or another time scale?); nothing written");
+    }
+    warnings.push_back("nothing scored: the input GNSS has no fixed epoch to use as the reference (give --reference)");
+  }
+  for (const std::string& w : warnings) err << tag << ": warning: " << w << "\n";
 
   eval::ReportContext ctx = reportContext(options, cc, reference.value(), scored);
+  ctx.warnings = warnings;
   if (Status st = writeNumbers(out_dir, inputs, ctx, scored, reference.value(), cc, options.series_rate_hz); !st) {
     return fail(1, st.error().message);
   }

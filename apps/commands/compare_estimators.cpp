@@ -12,9 +12,7 @@
 #include "tandem/ekf/ekf.h"
 #include "tandem/geodesy/earth.h"
 #include "tandem/ins/free_inertial.h"
-#if TANDEM_HAVE_SMOOTHER
 #include "commands/smoother_estimators.h"
-#endif
 
 namespace tandem::app {
 namespace {
@@ -179,13 +177,8 @@ const std::vector<EstimatorFamily>& estimatorFamilies() {
          "#2ca02c", false},
         {"window_rt", "the same sliding window's real-time output (causal)", "#d62728", true},
         {"batch", "batch factor-graph smoother (Ceres) over the whole run (non-causal)", "#8c564b", false}},
-#if TANDEM_HAVE_SMOOTHER
        runSmootherFamily,
        ""},
-#else
-       EstimatorRunner{},
-       "the Ceres smoother (apps/commands/smoother_estimators.cpp, tandem::smoother) is not in this build"},
-#endif
   };
   return families;
 }

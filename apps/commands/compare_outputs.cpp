@@ -1,5 +1,7 @@
 #include "commands/compare_outputs.h"
 
+#include "commands/output_paths.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -30,19 +32,22 @@ template <typename T, typename TimeOf>
 std::vector<std::size_t> decimate(const std::vector<T>& items, double rate_hz, TimeOf time_of) {
   std::vector<std::size_t> keep;
   if (items.empty()) return keep;
-  const std::int64_t period = rate_hz > 0.0 ? std::llround(1e9 / rate_hz) : 0;
-  Timestamp next = time_of(items.front());
+  // A period below 1 ns (or no rate) keeps every epoch; the next slot is computed, never stepped to.
+  const std::int64_t period = std::isfinite(rate_hz) && rate_hz > 0.0 && rate_hz < 1e9 ? std::llround(1e9 / rate_hz) : 0;
+  const Timestamp first = time_of(items.front());
+  Timestamp next = first;
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Timestamp t = time_of(items[i]);
     if (t < next && i + 1 != items.size()) continue;
     keep.push_back(i);
-    while (next <= t) next = next.plusNanoseconds(std::max<std::int64_t>(period, 1));
+    if (period > 0) next = first.plusNanoseconds(((t.ns() - first.ns()) / period + 1) * period);
   }
   return keep;
 }
 
 void appendState(const NavState& s, bool velocity, bool attitude, std::vector<double>& row) {
-  row.insert(row.end(), {s.t.seconds(), s.p_llh.x() * kDeg, s.p_llh.y() * kDeg, s.p_llh.z()});
+  row.insert(row.end(), {s.t.seconds(), s.p_llh.x() * kDeg, std::remainder(s.p_llh.y(), 2.0 * units::kPi) * kDeg,
+                         s.p_llh.z()});
   for (int k = 0; k < 3; ++k) row.push_back(velocity ? s.v_eb_n[k] : kNaN);
   const Eigen::Vector3d rpy = eulerFromQuat(s.q_n_b) * kDeg;
   for (int k = 0; k < 3; ++k) row.push_back(attitude ? rpy[k] : kNaN);
@@ -179,22 +184,38 @@ std::vector<std::pair<Timestamp, Eigen::Vector3d>> referencePath(const eval::Ref
 
 }  // namespace
 
-Status writePlotData(const std::string& dir, const std::vector<ScoredEstimator>& scored,
-                     const eval::Reference& reference, const CompareCase& c, double rate_hz) {
-  std::error_code ec;
-  for (const char* sub : {"series", "errors"}) {
-    fs::create_directories(fs::path(dir) / sub, ec);
-    if (ec) return fileError((fs::path(dir) / sub).string(), 0, "cannot create directory: " + ec.message());
-  }
-  for (const ScoredEstimator& s : scored) {
-    const std::string name = s.output->trajectory.name + ".csv";
-    if (Status st = writeSeries((fs::path(dir) / "series" / name).string(), s.output->trajectory, rate_hz); !st) {
-      return st;
+Result<std::vector<std::string>> plotDataPaths(const std::string& dir, const std::vector<std::string>& names,
+                                               const std::vector<std::string>& inputs) {
+  std::vector<std::string> paths;
+  for (const std::string& name : names) {
+    for (const char* sub : {"series", "errors"}) {
+      auto p = outputPath((fs::path(dir) / sub).string(), name + ".csv", inputs);
+      if (!p) return p.error();
+      paths.push_back(p.value());
     }
-    if (Status st = writeErrors((fs::path(dir) / "errors" / name).string(), s.series, rate_hz); !st) return st;
   }
-  if (Status st = writeReference((fs::path(dir) / "reference.csv").string(), reference, c, rate_hz); !st) return st;
-  return writeGnssUsed((fs::path(dir) / "gnss_used.csv").string(), c.inputs.gnss);
+  for (const char* name : {"reference.csv", "gnss_used.csv"}) {
+    auto p = outputPath(dir, name, inputs);
+    if (!p) return p.error();
+    paths.push_back(p.value());
+  }
+  return paths;
+}
+
+Status writePlotData(const std::string& dir, const std::vector<ScoredEstimator>& scored,
+                     const eval::Reference& reference, const CompareCase& c, double rate_hz,
+                     const std::vector<std::string>& inputs) {
+  std::vector<std::string> names;
+  for (const ScoredEstimator& s : scored) names.push_back(s.output->trajectory.name);
+  auto paths = plotDataPaths(dir, names, inputs);  // all checked before the first is written
+  if (!paths) return paths.error();
+  const std::vector<std::string>& p = paths.value();
+  for (std::size_t k = 0; k < scored.size(); ++k) {
+    if (Status st = writeSeries(p[2 * k], scored[k].output->trajectory, rate_hz); !st) return st;
+    if (Status st = writeErrors(p[2 * k + 1], scored[k].series, rate_hz); !st) return st;
+  }
+  if (Status st = writeReference(p[2 * scored.size()], reference, c, rate_hz); !st) return st;
+  return writeGnssUsed(p[2 * scored.size() + 1], c.inputs.gnss);
 }
 
 eval::KmlDocument compareKml(const std::string& title, const std::vector<ScoredEstimator>& scored,

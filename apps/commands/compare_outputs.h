@@ -20,10 +20,15 @@ struct ScoredEstimator {
   eval::EstimatorMetrics metrics;
 };
 
-// series/<name>.csv, errors/<name>.csv, reference.csv, gnss_used.csv, decimated
-// to rate_hz (0 = every epoch).
+// The paths of series/<name>.csv, errors/<name>.csv (per estimator name, in that order), reference.csv and
+// gnss_used.csv in dir, refusing any that is one of `inputs` (checked before anything runs or is written).
+Result<std::vector<std::string>> plotDataPaths(const std::string& dir, const std::vector<std::string>& names,
+                                               const std::vector<std::string>& inputs);
+
+// Writes those files, decimated to rate_hz (0 = every epoch).
 Status writePlotData(const std::string& dir, const std::vector<ScoredEstimator>& scored,
-                     const eval::Reference& reference, const CompareCase& c, double rate_hz);
+                     const eval::Reference& reference, const CompareCase& c, double rate_hz,
+                     const std::vector<std::string>& inputs);
 
 // Tracks (every estimator, the GNSS epochs given to them, the reference) and
 // the outages; a track is cut where its horizontal error first passes 1 km.

@@ -1,8 +1,10 @@
 #include "commands/eval_command.h"
 
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 
+#include "commands/inputs.h"
 #include "tandem/core/units.h"
 #include "tandem/eval/outages.h"
 #include "tandem/eval/trajectory_error.h"
@@ -56,9 +58,33 @@ Result<std::vector<eval::Interval>> outagesFor(const EvalOptions& o, const std::
   return outages;
 }
 
+// Conflicting or missing options are usage errors, found before any file is read.
+std::string usageProblem(const EvalOptions& o) {
+  const bool gnss = !o.reference_gnss_path.empty();
+  if (gnss && !o.reference_path.empty()) return "give --reference or --reference-gnss, not both";
+  if (!gnss && o.reference_path.empty()) return "give --reference or --reference-gnss";
+  if (gnss && o.lever_arm_m.size() != 3) {
+    return "--reference-gnss needs --lever-arm X,Y,Z (the antenna relative to the IMU, body FRD [m]; 0,0,0 if they "
+           "coincide)";
+  }
+  if (!gnss && !o.lever_arm_m.empty()) return "--lever-arm applies to --reference-gnss only";
+  if (!std::isfinite(o.max_reference_gap_s) || !(o.max_reference_gap_s > 0.0)) {
+    return "--max-gap " + std::to_string(o.max_reference_gap_s) + ": expected a finite interval > 0 s";
+  }
+  if (!gnss && !o.periodic_outages.empty()) {
+    return "--outages needs a GNSS reference (--reference-gnss) for its time origin; use --outage-at T0:T1";
+  }
+  if (Status st = checkOutageSpecs(o.periodic_outages, o.outages_at); !st) return st.error().message;
+  return "";
+}
+
 }  // namespace
 
 int evalCommand(const EvalOptions& options, std::ostream& out, std::ostream& err) {
+  if (const std::string problem = usageProblem(options); !problem.empty()) {
+    err << "tandem eval: " << problem << "\n";
+    return 2;
+  }
   auto estimate = io::readReference(options.estimate_path);
   if (!estimate) {
     err << "tandem eval: " << estimate.error().message << "\n";
@@ -91,22 +117,19 @@ int evalCommand(const EvalOptions& options, std::ostream& out, std::ostream& err
                                                         options.max_reference_gap_s);
     errors = c.errors;
     skipped = c.skipped;
-  } else {
-    err << "tandem eval: give --reference or --reference-gnss\n";
-    return 2;
   }
   if (errors.empty()) {
     err << "tandem eval: no epoch of " << options.estimate_path << " is covered by the reference\n";
     return 1;
   }
+  auto outages = outagesFor(options, gnss);  // before anything is printed
+  if (!outages) {
+    err << "tandem eval: " << outages.error().message << "\n";
+    return 1;
+  }
   out << "epochs compared: " << errors.size() << " (skipped " << skipped << ")\n";
   printStats(eval::summarize(errors), options.reference_gnss_path.empty(), out);
 
-  auto outages = outagesFor(options, gnss);
-  if (!outages) {
-    err << "tandem eval: " << outages.error().message << "\n";
-    return 2;
-  }
   if (!outages.value().empty()) {
     const eval::BridgingScore score = eval::scoreOutages(errors, outages.value());
     char line[200];

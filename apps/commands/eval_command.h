@@ -11,7 +11,7 @@ struct EvalOptions {
   // A GNSS reference (RTKLIB .pos or i2Nav GNSS text) is at the antenna: the
   // estimate is moved there with the lever arm; only fixed (Q=1) epochs count.
   std::string reference_gnss_path;
-  std::vector<double> lever_arm_m{0.0, 0.0, 0.0};
+  std::vector<double> lever_arm_m;  // required with reference_gnss_path (x, y, z; 0,0,0 is a choice, not a default)
   std::string periodic_outages;         // score these outages: START:LENGTH:PERIOD
   std::vector<std::string> outages_at;  // T0:T1 each
   double max_reference_gap_s = 1.0;

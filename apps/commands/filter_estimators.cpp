@@ -122,6 +122,30 @@ class CsvObserver : public ekf::FilterObserver {
   std::vector<double> row_;
 };
 
+// A numerically broken run is an error naming where it broke, never a NaN trajectory.
+Status runHealth(const ekf::FilterRunSummary& summary, const RunInputs& inputs) {
+  if (!summary.failed) return Ok{};
+  std::string where = "t = " + std::to_string(summary.failed_at.seconds()) + " s";
+  if (summary.failed_sample < inputs.imu.size()) {
+    where += ", IMU sample " + std::to_string(summary.failed_sample + 1) + " of " + std::to_string(inputs.imu.size()) +
+             " (t = " + std::to_string(inputs.imu[summary.failed_sample].t.seconds()) + " s)";
+  }
+  return Error{"ekf: the state became non-finite in the " + summary.failure + " at " + where +
+               "; nothing written (check the IMU values there and the config's noise and initial values)"};
+}
+
+// The RTS pass of a finite forward run is finite unless its covariances were singular: checked all the same.
+Status smoothedHealth(const std::vector<ekf::SmoothedEpoch>& smoothed) {
+  for (const ekf::SmoothedEpoch& e : smoothed) {
+    const NavState& n = e.state.nav;
+    if (!n.p_llh.allFinite() || !n.v_eb_n.allFinite() || !n.q_n_b.coeffs().allFinite() || !e.P_nav.allFinite()) {
+      return Error{"rts: the smoothed state became non-finite at t = " + std::to_string(n.t.seconds()) +
+                   " s; nothing written"};
+    }
+  }
+  return Ok{};
+}
+
 }  // namespace
 
 Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& inputs) {
@@ -201,6 +225,7 @@ Status runFilterEstimators(const io::RunConfig& config, const RunInputs& inputs,
   if (recorder) observers.push_back(&*recorder);
   ekf::ObserverFanout fan(observers);
   const ekf::FilterRunSummary summary = ekf::runFilter(inputs.imu, inputs.gnss, filter, fan);
+  if (Status st = runHealth(summary, inputs); !st) return st;  // the writers' temporaries go with them
   if (writer) {
     if (Status st = writer->commit(); !st) return st;
   }
@@ -214,6 +239,7 @@ Status runFilterEstimators(const io::RunConfig& config, const RunInputs& inputs,
     const auto t1 = std::chrono::steady_clock::now();
     std::size_t failed = 0;
     const std::vector<ekf::SmoothedEpoch> smoothed = recorder->smooth(&failed);
+    if (Status st = smoothedHealth(smoothed); !st) return st;
     auto w = io::TrajectoryWriter::open(outputs.rts_path, io::TrajectoryWriter::Format::kTandemCsv,
                                         estimateColumnNames());
     if (!w) return w.error();
@@ -252,12 +278,14 @@ Result<FilterRunResult> runFilterInMemory(const FilterSetup& setup, const RunInp
   if (recorder) observers.push_back(&*recorder);
   ekf::ObserverFanout fan(observers);
   result.summary = ekf::runFilter(inputs.imu, inputs.gnss, filter, fan);
+  if (Status st = runHealth(result.summary, inputs); !st) return st.error();
   result.forward_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   result.gnss_used = std::move(memory.gnss_used);
   if (request.ekf) result.ekf = std::move(forward);
   if (recorder) {
     const auto t1 = std::chrono::steady_clock::now();
     const std::vector<ekf::SmoothedEpoch> smoothed = recorder->smooth(&result.rts_failed_steps);
+    if (Status st = smoothedHealth(smoothed); !st) return st.error();
     eval::EstimatedTrajectory rts;
     rts.name = "rts";
     rts.states.reserve(smoothed.size());

@@ -1,13 +1,56 @@
 #include "commands/inputs.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "tandem/core/rotation.h"
 #include "tandem/imu/imu_conversion.h"
+#include "tandem/imu/plausibility.h"
 #include "tandem/io/gnss_reader.h"
 #include "tandem/io/imu_reader.h"
 
 namespace tandem::app {
+
+namespace {
+
+std::string seconds(Timestamp t) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%.3f", t.seconds());
+  return text;
+}
+
+// The GNSS epochs inside the IMU log's span [first start, last end]; the others are dropped (warned).
+Status keepOverlap(const io::RunConfig& config, RunInputs& in) {
+  const Timestamp imu_start = in.imu.front().t.plusSeconds(-in.imu.front().dt);
+  const Timestamp imu_end = in.imu.back().t;
+  const std::string imu_span = "[" + seconds(imu_start) + ", " + seconds(imu_end) + "] s";
+  if (in.gnss.front().t > imu_end || in.gnss.back().t < imu_start) {
+    return fileError(config.gnss->file, 0,
+                     "no GNSS epoch within the IMU log's time span " + imu_span + " (GNSS spans [" +
+                         seconds(in.gnss.front().t) + ", " + seconds(in.gnss.back().t) +
+                         "] s): check imu.time_offset_s, end_time_s and that both logs use the same time scale");
+  }
+  std::size_t before = 0, after = 0;
+  std::vector<GnssEpoch> kept;
+  kept.reserve(in.gnss.size());
+  for (const GnssEpoch& e : in.gnss) {
+    if (e.t < imu_start) {
+      ++before;
+    } else if (e.t > imu_end) {
+      ++after;
+    } else {
+      kept.push_back(e);
+    }
+  }
+  if (before + after > 0) {
+    in.warnings.push_back(config.gnss->file + ": " + std::to_string(before) + " GNSS epochs before and " +
+                          std::to_string(after) + " after the IMU log " + imu_span + " are not used");
+  }
+  in.gnss = std::move(kept);
+  return Ok{};
+}
+
+}  // namespace
 
 Result<RunInputs> loadInputs(const io::RunConfig& config) {
   RunInputs in;
@@ -22,13 +65,23 @@ Result<RunInputs> loadInputs(const io::RunConfig& config) {
   }
   imu::rotateToBody(quatFromEuler(config.imu.mounting_rpy), in.imu);
   if (config.imu.time_offset_s != 0.0) imu::shiftTime(config.imu.time_offset_s, in.imu);
+  const Timestamp first_imu = in.imu.empty() ? Timestamp() : in.imu.front().t;
   if (config.end_time_s) {
     const Timestamp end = Timestamp::fromSeconds(*config.end_time_s);
     in.imu.erase(std::remove_if(in.imu.begin(), in.imu.end(),
                                 [end](const imu::ImuSample& s) { return s.t > end; }),
                  in.imu.end());
   }
-  if (in.imu.empty()) return fileError(config.imu.file, 0, "no IMU samples in the requested time span");
+  if (in.imu.empty() && !config.end_time_s) return fileError(config.imu.file, 0, "no IMU samples");
+  if (in.imu.empty()) {
+    return fileError(config.source_path, 0,
+                     "end_time_s " + seconds(Timestamp::fromSeconds(*config.end_time_s)) +
+                         " s is before the first IMU sample (t = " + seconds(first_imu) + " s): no IMU data left");
+  }
+  if (in.imu.size() < 2) return fileError(config.imu.file, 0, "only one IMU sample: nothing to integrate");
+  const imu::PlausibilityReport plausible = imu::checkPlausibility(in.imu, config.imu.rate_hz, config.imu.file);
+  if (!plausible.error.empty()) return Error{plausible.error};
+  in.warnings = plausible.warnings;
 
   if (config.gnss) {
     auto epochs = config.gnss->format == io::GnssConfig::Format::kRtklib
@@ -36,6 +89,7 @@ Result<RunInputs> loadInputs(const io::RunConfig& config) {
                       : io::readGnssI2nav(config.gnss->file, &in.gnss_report);
     if (!epochs) return epochs.error();
     in.gnss = std::move(epochs).value();
+    if (Status st = keepOverlap(config, in); !st) return st.error();
   }
   return in;
 }
@@ -68,10 +122,23 @@ Result<NavState> initialState(const io::RunConfig& config, const RunInputs& inpu
                      "initial.rpy_deg is required for the ins estimator (no alignment yet)");
   }
   s.q_n_b = quatFromEuler(*ini.rpy);
-  if (s.t < inputs.imu.front().t.plusSeconds(-inputs.imu.front().dt) || s.t >= inputs.imu.back().t) {
-    return fileError(config.source_path, 0, "initial time is outside the IMU log");
+  const Timestamp imu_start = inputs.imu.front().t.plusSeconds(-inputs.imu.front().dt);
+  if (s.t < imu_start || s.t >= inputs.imu.back().t) {
+    return fileError(config.source_path, 0,
+                     "initial time " + seconds(s.t) + " s is outside the IMU log [" + seconds(imu_start) + ", " +
+                         seconds(inputs.imu.back().t) + ") s");
   }
   return s;
+}
+
+Status checkOutageSpecs(const std::string& periodic, const std::vector<std::string>& at) {
+  for (const std::string& spec : at) {
+    if (auto i = eval::parseAbsoluteOutage(spec); !i) return i.error();
+  }
+  if (!periodic.empty()) {
+    if (auto p = eval::parsePeriodicOutages(periodic); !p) return p.error();
+  }
+  return Ok{};
 }
 
 Result<std::vector<eval::Interval>> outageIntervals(const std::string& periodic, const std::vector<std::string>& at,

@@ -20,14 +20,22 @@ struct RunInputs {
   std::vector<GnssEpoch> gnss;     // empty when the config has no gnss section
   io::ReadReport imu_report;
   io::ReadReport gnss_report;
+  // Plausibility warnings (IMU values, rates, IMU-GNSS overlap): printed in the summary and the report.
+  std::vector<std::string> warnings;
 };
 
+// Errors (bad input) when the IMU values cannot be in the documented units, when the IMU log is empty after
+// end_time_s, and when no GNSS epoch falls inside the IMU log; GNSS epochs outside the IMU log are dropped
+// with a warning (nothing can be done with them).
 Result<RunInputs> loadInputs(const io::RunConfig& config);
 
 // The initial state from the config; missing position/time come from the first
 // GNSS epoch, missing velocity from its GNSS velocity. Attitude must be given
 // (alignment is the filter's job).
 Result<NavState> initialState(const io::RunConfig& config, const RunInputs& inputs);
+
+// The outage options' syntax, checked before any data is read (usage errors).
+Status checkOutageSpecs(const std::string& periodic, const std::vector<std::string>& at);
 
 // The outage intervals of `--outages START:LENGTH:PERIOD` (from the first GNSS
 // epoch of `gnss`, to its last) and of each `--outage-at T0:T1`, in that order

@@ -1,5 +1,6 @@
 #include "commands/outage_study_command.h"
 
+#include <cmath>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -110,9 +111,14 @@ int outageStudyCommand(const OutageStudyOptions& options, std::ostream& out, std
   };
   auto names = resolveEstimators(options.estimators, {"ins"});
   if (!names) return fail(2, names.error().message + " (ins has no GNSS to lose: leave it out)");
-  if (options.runs < 1) return fail(2, "--runs must be at least 1");
+  // Each placement is a whole run of every estimator: beyond 10000 a typo, not a study.
+  if (options.runs < 1 || options.runs > 10000) return fail(2, "--runs must be in [1, 10000]");
+  if (options.threads < 0 || options.threads > 1024) return fail(2, "--threads must be in [0, 1024] (0 = one per core)");
   for (double l : options.lengths_s) {
-    if (!(l > 0.0)) return fail(2, "--lengths must be positive seconds");
+    if (!std::isfinite(l) || !(l > 0.0)) return fail(2, "--lengths must be positive, finite seconds");
+  }
+  for (double m : {options.margin_start_s, options.margin_end_s}) {
+    if (!std::isfinite(m) || m < 0.0) return fail(2, "--margin-start/--margin-end must be finite seconds >= 0");
   }
   auto c = loadCompareCase(options.config_path, "", {});
   if (!c) return fail(1, c.error().message);

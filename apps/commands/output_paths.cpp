@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <system_error>
+#include <utility>
 
 namespace tandem::app {
 
@@ -18,6 +19,38 @@ Result<std::string> outputPath(const std::string& dir, const std::string& name,
     }
   }
   return path.string();
+}
+
+namespace {
+
+// Removes `dir` and its sub-directories if none of them holds a file (never removes a file).
+void removeEmptyTree(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec) || fs::is_symlink(dir, ec)) return;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_directory(ec) && !e.is_symlink(ec)) removeEmptyTree(e.path());
+  }
+  if (fs::is_empty(dir, ec) && !ec) fs::remove(dir, ec);
+}
+
+}  // namespace
+
+Result<OutputDirectory> OutputDirectory::check(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool exists = fs::exists(dir, ec);
+  if (exists && !fs::is_directory(dir, ec)) {
+    return fileError(dir, 0, "the output directory is an existing file (give --out a directory)");
+  }
+  return OutputDirectory(dir, exists);
+}
+
+OutputDirectory::OutputDirectory(OutputDirectory&& other) noexcept
+    : dir_(std::move(other.dir_)), existed_(std::exchange(other.existed_, true)) {}
+
+OutputDirectory::~OutputDirectory() {
+  if (!existed_) removeEmptyTree(dir_);
 }
 
 }  // namespace tandem::app

@@ -8,14 +8,14 @@
 #include "commands/filter_estimators.h"
 #include "commands/inputs.h"
 #include "commands/output_paths.h"
-#if TANDEM_HAVE_SMOOTHER
 #include "commands/smoother_estimators.h"
-#endif
 #include "tandem/core/rotation.h"
 #include "tandem/core/units.h"
 #include "tandem/eval/outages.h"
 #include "tandem/ins/free_inertial.h"
 #include "tandem/io/config.h"
+#include "tandem/io/estimator_config.h"
+#include "tandem/io/smoother_config.h"
 #include "tandem/io/trajectory_io.h"
 
 namespace tandem::app {
@@ -86,130 +86,115 @@ const std::vector<std::string>& knownEstimators() {
   return names;
 }
 
-bool estimatorAvailable(const std::string& name) {
-#if TANDEM_HAVE_SMOOTHER
-  if (name == "window" || name == "window_rt" || name == "batch") return true;
-#endif
-  return name == "ins" || name == "ekf" || name == "rts";
-}
-
 int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) {
+  const auto fail = [&err](int code, const std::string& message) {
+    err << "tandem run: " << message << "\n";
+    return code;
+  };
   std::vector<std::string> estimators;
   for (const std::string& name : options.estimators) {
     if (name == "all") {
-      for (const std::string& known : knownEstimators()) {
-        if (estimatorAvailable(known)) estimators.push_back(known);
-      }
-    } else if (std::find(knownEstimators().begin(), knownEstimators().end(), name) ==
-               knownEstimators().end()) {
-      err << "tandem run: unknown estimator '" << name
-          << "' (expected ins, ekf, rts, window, window_rt, batch or all)\n";
-      return 2;
-    } else if (!estimatorAvailable(name)) {
-      err << "tandem run: estimator '" << name << "' is not in this build (available: ins, ekf, rts)\n";
-      return 2;
+      for (const std::string& known : knownEstimators()) estimators.push_back(known);
+    } else if (std::find(knownEstimators().begin(), knownEstimators().end(), name) == knownEstimators().end()) {
+      return fail(2, "unknown estimator '" + name + "' (expected ins, ekf, rts, window, window_rt, batch or all)");
     } else {
       estimators.push_back(name);
     }
   }
   auto config = io::loadRunConfig(options.config_path);
-  if (!config) {
-    err << "tandem run: " << config.error().message << "\n";
-    return 1;
+  if (!config) return fail(1, config.error().message);
+  // Every section is checked before any data is read (a typo under smoother: fails -e ekf too).
+  if (auto ekf_config = io::loadEkfConfig(config.value()); !ekf_config) return fail(1, ekf_config.error().message);
+  if (auto smoother_config = io::loadSmootherConfig(config.value()); !smoother_config) {
+    return fail(1, smoother_config.error().message);
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  auto inputs = loadInputs(config.value());  // NOLINT: modified by applyOutages below
-  if (!inputs) {
-    err << "tandem run: " << inputs.error().message << "\n";
-    return 1;
+  if (Status st = checkOutageSpecs(options.periodic_outages, options.outages_at); !st) {
+    return fail(2, st.error().message);
   }
-  if (Status st = applyOutages(options, inputs.value(), out); !st) {
-    err << "tandem run: " << st.error().message << "\n";
-    return 2;
-  }
-  printReport("imu " + config.value().imu.file, inputs.value().imu_report, out);
-  if (config.value().gnss) printReport("gnss " + config.value().gnss->file, inputs.value().gnss_report, out);
 
   std::string out_dir = options.out_dir;
   if (out_dir.empty()) out_dir = config.value().output_dir.empty() ? "out" : config.value().output_dir;
+  auto directory = OutputDirectory::check(out_dir);  // removes the directory again if this run fails early
+  if (!directory) return fail(1, directory.error().message);
   std::vector<std::string> input_files = {options.config_path, config.value().imu.file};
   if (config.value().gnss) input_files.push_back(config.value().gnss->file);
 
+  // Every output path, checked against the inputs before anything runs.
   FilterOutputs filter_outputs;
-#if TANDEM_HAVE_SMOOTHER
   SmootherOutputs smoother_outputs;
-#endif
+  std::string ins_path;
   std::vector<std::string> trajectories;  // every estimate's CSV, once (for --nav)
-  const auto keep = [&trajectories](const std::string& p) {
-    if (std::find(trajectories.begin(), trajectories.end(), p) == trajectories.end()) trajectories.push_back(p);
+  const auto path_of = [&](const std::string& name) -> Result<std::string> {
+    auto path = outputPath(out_dir, name, input_files);
+    if (path && std::find(trajectories.begin(), trajectories.end(), path.value()) == trajectories.end() &&
+        name != "ekf_innovations.csv") {
+      trajectories.push_back(path.value());
+    }
+    return path;
   };
   for (const std::string& name : estimators) {
-    auto path = outputPath(out_dir, name + ".csv", input_files);
-    if (!path) {
-      err << "tandem run: " << path.error().message << "\n";
-      return 1;
-    }
-    keep(path.value());
+    std::vector<std::pair<std::string, std::string*>> wanted = {{name + ".csv", nullptr}};
+    if (name == "ins") wanted[0].second = &ins_path;
     if (name == "ekf") {
-      filter_outputs.ekf_path = path.value();
-      auto nis_path = outputPath(out_dir, "ekf_innovations.csv", input_files);
-      if (nis_path) filter_outputs.innovations_path = nis_path.value();
+      wanted[0].second = &filter_outputs.ekf_path;
+      wanted.emplace_back("ekf_innovations.csv", &filter_outputs.innovations_path);
     }
-    if (name == "rts") filter_outputs.rts_path = path.value();
-#if TANDEM_HAVE_SMOOTHER
+    if (name == "rts") wanted[0].second = &filter_outputs.rts_path;
+    // One sliding-window run gives both streams: the lagged estimate and the causal newest node.
     if (name == "window") {
-      // One sliding-window run gives both streams: the lagged estimate and the causal newest node.
-      smoother_outputs.window_path = path.value();
-      auto rt_path = outputPath(out_dir, "window_rt.csv", input_files);
-      if (!rt_path) {
-        err << "tandem run: " << rt_path.error().message << "\n";
-        return 1;
+      wanted[0].second = &smoother_outputs.window_path;
+      wanted.emplace_back("window_rt.csv", &smoother_outputs.window_rt_path);
+    }
+    if (name == "window_rt") wanted[0].second = &smoother_outputs.window_rt_path;
+    if (name == "batch") wanted[0].second = &smoother_outputs.batch_path;
+    for (const auto& [file, target] : wanted) {
+      auto path = path_of(file);
+      if (!path) return fail(1, path.error().message);
+      *target = path.value();
+    }
+  }
+  if (options.nav) {
+    for (const std::string& csv : trajectories) {
+      const std::filesystem::path p(csv);
+      if (auto nav = outputPath(out_dir, p.stem().string() + ".nav", input_files); !nav) {
+        return fail(1, nav.error().message);
       }
-      smoother_outputs.window_rt_path = rt_path.value();
-      keep(rt_path.value());
     }
-    if (name == "window_rt") smoother_outputs.window_rt_path = path.value();
-    if (name == "batch") smoother_outputs.batch_path = path.value();
-#endif
-    if (name != "ins") continue;
-    Status status = runIns(config.value(), inputs.value(), path.value(), out);
-    if (!status) {
-      err << "tandem run: ins: " << status.error().message << "\n";
-      return 1;
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  auto inputs = loadInputs(config.value());  // NOLINT: modified by applyOutages below
+  if (!inputs) return fail(1, inputs.error().message);
+  if (Status st = applyOutages(options, inputs.value(), out); !st) return fail(2, st.error().message);
+  printReport("imu " + config.value().imu.file, inputs.value().imu_report, out);
+  if (config.value().gnss) printReport("gnss " + config.value().gnss->file, inputs.value().gnss_report, out);
+  for (const std::string& w : inputs.value().warnings) err << "tandem run: warning: " << w << "\n";
+
+  if (!ins_path.empty()) {
+    if (Status status = runIns(config.value(), inputs.value(), ins_path, out); !status) {
+      return fail(1, "ins: " + status.error().message);
     }
-    out << "wrote " << path.value() << "\n";
+    out << "wrote " << ins_path << "\n";
   }
   if (!filter_outputs.ekf_path.empty() || !filter_outputs.rts_path.empty()) {
     // One forward run serves both: the RTS pass smooths the filter's own run.
     Status status = runFilterEstimators(config.value(), inputs.value(), filter_outputs, out);
-    if (!status) {
-      err << "tandem run: ekf: " << status.error().message << "\n";
-      return 1;
-    }
+    if (!status) return fail(1, "ekf: " + status.error().message);
     for (const std::string& p : {filter_outputs.ekf_path, filter_outputs.rts_path}) {
       if (!p.empty()) out << "wrote " << p << "\n";
     }
   }
-#if TANDEM_HAVE_SMOOTHER
   const SmootherOutputs& so = smoother_outputs;
   if (!so.window_path.empty() || !so.window_rt_path.empty() || !so.batch_path.empty()) {
     Status status = runSmootherEstimators(config.value(), inputs.value(), so, out);
-    if (!status) {
-      err << "tandem run: smoother: " << status.error().message << "\n";
-      return 1;
-    }
+    if (!status) return fail(1, "smoother: " + status.error().message);
     for (const std::string& p : {so.window_path, so.window_rt_path, so.batch_path}) {
       if (!p.empty()) out << "wrote " << p << "\n";
     }
   }
-#endif
   if (options.nav) {
     for (const std::string& csv : trajectories) {
-      Status st = writeNavCopy(csv, options.gps_week, input_files, out);
-      if (!st) {
-        err << "tandem run: " << st.error().message << "\n";
-        return 1;
-      }
+      if (Status st = writeNavCopy(csv, options.gps_week, input_files, out); !st) return fail(1, st.error().message);
     }
   }
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

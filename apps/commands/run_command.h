@@ -19,8 +19,7 @@ struct RunOptions {
 // process exit code; the summary goes to `out`, errors to `err`.
 int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err);
 
-// Names `tandem run` knows, and those that exist so far.
+// The names `tandem run` knows.
 const std::vector<std::string>& knownEstimators();
-bool estimatorAvailable(const std::string& name);
 
 }  // namespace tandem::app

@@ -166,6 +166,7 @@ Status runSmootherEstimators(const io::RunConfig& config, const RunInputs& input
     const smoother::WindowStats st =
         smoother::runWindow(inputs.imu, inputs.gnss, start.state, start.P, o,
                             lag ? csvSink(*lag, extra) : none, rt ? csvSink(*rt, extra) : none);
+    if (!st.failure.empty()) return Error{"window: " + st.failure + "; nothing written"};
     if (lag) {
       if (Status s = lag->commit(); !s) return s;
     }
@@ -178,6 +179,7 @@ Status runSmootherEstimators(const io::RunConfig& config, const RunInputs& input
     const auto t0 = Clock::now();
     const smoother::BatchResult r =
         smoother::runBatch(inputs.imu, inputs.gnss, start.state, start.P, o);
+    if (!r.stats.failure.empty()) return Error{"batch: " + r.stats.failure + "; nothing written"};
     auto w = open(outputs.batch_path);
     if (!w) return w.error();
     smoother::emitBatchOutput(r, csvSink(w.value(), extra));
@@ -204,6 +206,7 @@ Result<std::vector<EstimatorOutput>> runSmootherFamily(const EstimatorContext& c
         smoother::runWindow(context.inputs.imu, context.inputs.gnss, start.state, start.P, o,
                             memorySink(lag.trajectory, context.keep_covariance),
                             memorySink(rt.trajectory, context.keep_covariance));
+    if (!st.failure.empty()) return Error{"window: " + st.failure};
     const double seconds = secondsSince(t0);
     for (EstimatorOutput* e : {&lag, &rt}) {
       e->run_time_s = seconds;
@@ -219,6 +222,7 @@ Result<std::vector<EstimatorOutput>> runSmootherFamily(const EstimatorContext& c
     b.trajectory.name = "batch";
     const smoother::BatchResult r =
         smoother::runBatch(context.inputs.imu, context.inputs.gnss, start.state, start.P, o);
+    if (!r.stats.failure.empty()) return Error{"batch: " + r.stats.failure};
     smoother::emitBatchOutput(r, memorySink(b.trajectory, context.keep_covariance));
     b.run_time_s = secondsSince(t0);
     b.summary = batchSummary(r.stats, b.run_time_s);

@@ -128,6 +128,11 @@ UpdateResult Ekf::applyMeasurement(const Measurement& m, bool gnss_gate) {
   result.nis = y.dot(llt.solve(y));
   result.innovation = y;
   result.innovation_std = S.diagonal().cwiseSqrt();
+  if (!std::isfinite(result.nis)) {  // NaN would pass any "nis > gate" test
+    result.non_finite = true;
+    ++stats_.non_finite;
+    return result;
+  }
   if (gate_threshold_[result.dim] > 0.0 && result.nis > gate_threshold_[result.dim]) {
     // GNSS: a long run of rejections re-opens the gate (a jump, not an outlier).
     // Pseudo-measurements (NHC) are simply dropped when violated.
@@ -168,6 +173,8 @@ void Ekf::keepCovarianceHealthy() {
   }
   if (repaired) ++stats_.health_repairs;
 }
+
+bool Ekf::finite() const { return isFinite(nominal_) && dx_.allFinite() && P_.diagonal().allFinite(); }
 
 FilterState Ekf::estimate() const {
   if (options_.mode == EkfOptions::Mode::kFeedback) return nominal_;

@@ -29,4 +29,11 @@ StateVector stateDifference(const FilterState& a, const FilterState& b) {
   return dx;
 }
 
+bool isFinite(const FilterState& s) {
+  const NavState& n = s.nav;
+  const SensorErrors& e = s.sensors;
+  return n.p_llh.allFinite() && n.v_eb_n.allFinite() && n.q_n_b.coeffs().allFinite() && e.gyro_bias.allFinite() &&
+         e.accel_bias.allFinite() && e.gyro_scale.allFinite() && e.accel_scale.allFinite();
+}
+
 }  // namespace tandem::ekf

@@ -13,18 +13,36 @@ FilterRunSummary runFilter(const imu::ImuLog& log, const std::vector<GnssEpoch>&
   const Timestamp t0 = ekf.time();
   auto next = std::lower_bound(gnss.begin(), gnss.end(), t0,
                                [](const GnssEpoch& e, Timestamp t) { return e.t < t; });
+  std::size_t index = 0;  // the IMU sample being processed
+  // Health guard after every step and update: a broken state stops the run before any observer sees it.
+  const auto broken = [&](const char* what) {
+    if (ekf.finite()) return false;
+    summary.failed = true;
+    summary.failed_at = ekf.time();
+    summary.failed_sample = index;
+    summary.failure = what;
+    return true;
+  };
   const auto update = [&](const GnssEpoch& epoch) {
     const UpdateResult r = ekf.updateGnss(epoch);
     ++summary.gnss_epochs;
+    if (broken("GNSS update")) return false;
     observer.onGnss(ekf, epoch, r);
     observer.onUpdate(ekf, r);
+    return true;
   };
   const auto step = [&](const imu::ImuSample& s) {
     ekf.propagate(s);
     ++summary.imu_steps;
+    if (broken("propagation")) return false;
     observer.onPropagate(ekf, s);
+    return true;
   };
-  if (next != gnss.end() && next->t == t0) update(*next++);
+  const auto finish = [&]() {
+    summary.stats = ekf.stats();
+    return summary;
+  };
+  if (next != gnss.end() && next->t == t0 && !update(*next++)) return finish();
   const std::int64_t nhc_period_ns =
       ekf.options().nhc ? std::llround(1e9 / ekf.options().nhc_rate_hz) : 0;
   Timestamp next_nhc = t0.plusNanoseconds(nhc_period_ns);
@@ -32,7 +50,8 @@ FilterRunSummary runFilter(const imu::ImuLog& log, const std::vector<GnssEpoch>&
       ekf.options().zupt ? std::llround(1e9 / ekf.options().zupt_rate_hz) : 0;
   Timestamp next_zupt = t0;
 
-  for (const imu::ImuSample& sample : log) {
+  for (; index < log.size(); ++index) {
+    const imu::ImuSample& sample = log[index];
     if (sample.t <= ekf.time()) continue;
     imu::ImuSample rest = sample;
     if (rest.t.plusSeconds(-rest.dt) < ekf.time()) rest = imu::splitSample(sample, ekf.time()).second;
@@ -41,29 +60,32 @@ FilterRunSummary runFilter(const imu::ImuLog& log, const std::vector<GnssEpoch>&
       if (next->t < rest.t) {
         if (next->t > ekf.time()) {
           const auto parts = imu::splitSample(rest, next->t);
-          step(parts.first);
+          if (!step(parts.first)) return finish();
           rest = parts.second;
         }
       } else {
-        step(rest);
+        if (!step(rest)) return finish();
         consumed = true;
       }
-      update(*next++);
+      if (!update(*next++)) return finish();
     }
-    if (!consumed) step(rest);
+    if (!consumed && !step(rest)) return finish();
     if (zupt_period_ns > 0 && ekf.time() >= next_zupt && ekf.isStatic()) {
-      observer.onUpdate(ekf, ekf.updateStatic());
+      const UpdateResult r = ekf.updateStatic();
+      if (broken("ZUPT/ZARU update")) return finish();
+      observer.onUpdate(ekf, r);
       next_zupt = ekf.time().plusNanoseconds(zupt_period_ns);
     }
     if (nhc_period_ns > 0 && ekf.time() >= next_nhc) {
-      observer.onUpdate(ekf, ekf.updateNonHolonomic());
+      const UpdateResult r = ekf.updateNonHolonomic();
+      if (broken("NHC update")) return finish();
+      observer.onUpdate(ekf, r);
       while (next_nhc <= ekf.time()) next_nhc = next_nhc.plusNanoseconds(nhc_period_ns);
     }
     ++summary.outputs;
     observer.onOutput(ekf);
   }
-  summary.stats = ekf.stats();
-  return summary;
+  return finish();
 }
 
 }  // namespace tandem::ekf

@@ -12,11 +12,15 @@ namespace {
 
 void appendCoordinates(const std::vector<Eigen::Vector3d>& p_llh, std::string& s) {
   char buf[96];
+  bool any = false;
   for (const Eigen::Vector3d& p : p_llh) {
-    std::snprintf(buf, sizeof buf, "%.8f,%.8f,%.2f ", p.y() * units::kRadToDeg, p.x() * units::kRadToDeg, p.z());
+    if (!p.allFinite()) continue;
+    any = true;  // never "nan" in a KML (the estimators stop before a NaN state anyway)
+    const double lon_deg = std::remainder(p.y(), 2.0 * units::kPi) * units::kRadToDeg;  // (-180, 180]
+    std::snprintf(buf, sizeof buf, "%.8f,%.8f,%.2f ", lon_deg, p.x() * units::kRadToDeg, p.z());
     s += buf;
   }
-  if (!p_llh.empty()) s.pop_back();
+  if (any) s.pop_back();
 }
 
 std::string styleId(const std::string& prefix, std::size_t i) { return prefix + std::to_string(i); }

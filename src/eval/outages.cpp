@@ -46,7 +46,7 @@ std::vector<Interval> expandPeriodic(const PeriodicOutages& p, Timestamp first, 
   for (double s = p.start_s;; s += p.period_s) {
     const Timestamp t0 = first.plusSeconds(s);
     const Timestamp t1 = first.plusSeconds(s + p.length_s);
-    if (t1 > last) break;
+    if (t0 >= last) break;  // one that starts before the last epoch is kept, also if it runs past it
     out.push_back({t0, t1});
   }
   return out;

@@ -46,6 +46,9 @@ std::string num(double v) {
   return buf;
 }
 
+// A statistic of a part, or "–" when no epoch of it was scored (as metrics.json's null).
+std::string scored(const PartStats& p, double v) { return num(p.stats.count > 0 ? v : kNaN); }
+
 std::string triple(const Eigen::Vector3d& v, double scale = 1.0) {
   return num(v.x() * scale) + " / " + num(v.y() * scale) + " / " + num(v.z() * scale);
 }
@@ -99,8 +102,8 @@ void bridgingTable(const ReportContext& c, std::string& s) {
     char t[32];
     std::snprintf(t, sizeof t, "%.2f", m.run_time_s);
     s += "| " + m.name + " | " + std::to_string(m.outages_scored) + "/" + std::to_string(m.outages.size()) + " | " +
-         num(m.outage_max_h_rms_m) + " | " + num(m.aided_pos_rms_h_m) + " | " + num(m.whole.stats.horizontal_rms) +
-         " | " + num(m.whole.stats.horizontal_max) + " | " + t + " |\n";
+         num(m.outage_max_h_rms_m) + " | " + num(m.aided_pos_rms_h_m) + " | " + scored(m.whole, m.whole.stats.horizontal_rms) +
+         " | " + scored(m.whole, m.whole.stats.horizontal_max) + " | " + t + " |\n";
   }
   s += "\n";
 }
@@ -233,6 +236,9 @@ std::string runJson(const ReportContext& c) {
   j.key("unavailable").beginObject();
   for (const auto& u : c.unavailable) j.key(u.first).string(u.second);
   j.endObject();
+  j.key("warnings").beginArray();
+  for (const std::string& w : c.warnings) j.string(w);
+  j.endArray();
   j.endObject();
   return j.text();
 }
@@ -244,6 +250,11 @@ std::string reportMarkdown(const ReportContext& c) {
   outageTable(c, s);
   partsTable(c, s);
   neesTable(c, s);
+  if (!c.warnings.empty()) {
+    s += "## Warnings\n\n";
+    for (const std::string& w : c.warnings) s += "- " + w + "\n";
+    s += "\n";
+  }
   s += "## Estimators\n\n";
   for (const ReportEstimator& e : c.estimators) {
     s += "- **" + e.metrics.name + "**: " + e.description + (e.summary.empty() ? "" : " — " + e.summary) + "\n";

@@ -1,1 +1,1 @@
-tandem_module(imu SOURCES imu_conversion.cpp imu_model.cpp DEPS tandem::core)
+tandem_module(imu SOURCES imu_conversion.cpp imu_model.cpp plausibility.cpp DEPS tandem::core)

@@ -2,6 +2,8 @@
 // converted to SI once, here). Key reference: docs/formats.md.
 #include "tandem/io/config.h"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "config_dialects.h"
@@ -55,6 +57,23 @@ void parseNoise(const YAML::Node& node, YamlFields& f, imu::ImuNoise& noise) {
   initial_std("accel_scale_initial_std_ppm", u::kPpm, noise.accel_scale_initial_std);
 }
 
+// Plausible ranges of the config's numbers (beyond them a value is a typo or a unit error, and times
+// would overflow the integer-nanosecond clock).
+constexpr double kMinImuRateHz = 1.0;
+constexpr double kMaxImuRateHz = 100000.0;
+constexpr double kMaxTimeOffsetS = 604800.0;
+constexpr double kMaxTimeS = 4.0e9;  // Unix time to 2096; GPS seconds of week; int64 ns holds 9.2e9 s
+constexpr double kMaxLatitudeDeg = 89.9;
+
+void requireRange(YamlFields& f, const YAML::Node& map, const std::string& name, double value, double lo, double hi,
+                  const std::string& what) {
+  if (!f.ok() || (value >= lo && value <= hi)) return;
+  const std::string key = name.substr(name.rfind('.') + 1);
+  char range[96];
+  std::snprintf(range, sizeof range, "[%.15g, %.15g]", lo, hi);
+  f.fail(map[key], name + ": expected " + what + " in " + range + ", found " + map[key].Scalar());
+}
+
 void parseImu(const YAML::Node& node, YamlFields& f, RunConfig& config) {
   const std::string s = "imu";
   if (!f.checkMap(node, s, kImuKeys)) return;
@@ -65,9 +84,14 @@ void parseImu(const YAML::Node& node, YamlFields& f, RunConfig& config) {
   std::string format = "increments";
   f.choice(node, s, "format", {"increments", "rates"}, format);
   imu.format = format == "rates" ? ImuConfig::Format::kRates : ImuConfig::Format::kIncrements;
-  f.number(node, s, "rate_hz", 1.0, Sign::kPositive, Need::kRequired, imu.rate_hz);
+  if (f.number(node, s, "rate_hz", 1.0, Sign::kPositive, Need::kRequired, imu.rate_hz)) {
+    requireRange(f, node, "imu.rate_hz", imu.rate_hz, kMinImuRateHz, kMaxImuRateHz, "an IMU rate [Hz]");
+  }
   f.vector3(node, s, "mounting_rpy_deg", u::kDegToRad, Sign::kAny, false, imu.mounting_rpy);
-  f.number(node, s, "time_offset_s", 1.0, Sign::kAny, Need::kOptional, imu.time_offset_s);
+  if (f.number(node, s, "time_offset_s", 1.0, Sign::kAny, Need::kOptional, imu.time_offset_s)) {
+    requireRange(f, node, "imu.time_offset_s", imu.time_offset_s, -kMaxTimeOffsetS, kMaxTimeOffsetS,
+                 "a time offset [s] of at most one GPS week");
+  }
   const YAML::Node noise = node["noise"];
   if (noise.IsDefined()) {
     parseNoise(noise, f, imu.noise);
@@ -97,7 +121,9 @@ void parseInitial(const YAML::Node& node, YamlFields& f, InitialConfig& init) {
   if (!f.checkMap(node, s, kInitialKeys)) return;
   constexpr Sign kAny = Sign::kAny;
   constexpr Sign kNonNeg = Sign::kNonNegative;
-  f.number(node, s, "time_s", 1.0, kAny, init.time_s);
+  if (f.number(node, s, "time_s", 1.0, kAny, init.time_s)) {
+    requireRange(f, node, "initial.time_s", *init.time_s, -kMaxTimeS, kMaxTimeS, "a time [s]");
+  }
   // Position: all three keys or none.
   const int given = node["lat_deg"].IsDefined() + node["lon_deg"].IsDefined() + node["h_m"].IsDefined();
   if (given != 0) {
@@ -107,8 +133,10 @@ void parseInitial(const YAML::Node& node, YamlFields& f, InitialConfig& init) {
     f.number(node, s, "lat_deg", 1.0, kAny, Need::kRequired, lat);
     f.number(node, s, "lon_deg", 1.0, kAny, Need::kRequired, lon);
     f.number(node, s, "h_m", 1.0, kAny, Need::kRequired, h);
-    if (f.ok() && (lat < -90.0 || lat > 90.0)) {
-      f.fail(node["lat_deg"], "initial.lat_deg: expected a latitude in [-90, 90], found " + node["lat_deg"].Scalar());
+    // The local-level (NED) mechanization is singular at the poles (1/cos(lat) in the longitude rate).
+    if (f.ok() && !(std::abs(lat) <= kMaxLatitudeDeg)) {
+      f.fail(node["lat_deg"], "initial.lat_deg: expected a latitude in [-89.9, 89.9] (the NED mechanization is "
+                              "singular at the poles), found " + node["lat_deg"].Scalar());
     }
     if (f.ok() && (lon < -180.0 || lon > 360.0)) {
       f.fail(node["lon_deg"], "initial.lon_deg: expected a longitude in [-180, 360], found " + node["lon_deg"].Scalar());
@@ -147,7 +175,9 @@ void parseTandemDialect(const YAML::Node& root, YamlFields& f, RunConfig& config
   parseImu(imu, f, config);
   if (root["gnss"].IsDefined()) parseGnss(root["gnss"], f, config);
   if (root["initial"].IsDefined()) parseInitial(root["initial"], f, config.initial);
-  f.number(root, "", "end_time_s", 1.0, Sign::kAny, config.end_time_s);
+  if (f.number(root, "", "end_time_s", 1.0, Sign::kAny, config.end_time_s)) {
+    requireRange(f, root, "end_time_s", *config.end_time_s, -kMaxTimeS, kMaxTimeS, "a time [s]");
+  }
   if (f.text(root, "", "output_dir", Need::kOptional, config.output_dir)) {
     config.output_dir = resolveAgainstConfig(config.source_path, config.output_dir);
   }

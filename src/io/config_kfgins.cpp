@@ -70,7 +70,10 @@ void parseKfGinsInitial(const YAML::Node& root, YamlFields& f, RunConfig& config
   }
   std::optional<Eigen::Vector3d> pos;
   if (f.vector3(root, "", "initpos", 1.0, kAny, false, pos)) {
-    if (std::abs(pos->x()) > 90.0) f.fail(root["initpos"], "initpos: expected a latitude in [-90, 90] deg first");
+    if (!(std::abs(pos->x()) <= 89.9)) {
+      f.fail(root["initpos"], "initpos: expected a latitude in [-89.9, 89.9] deg first (the NED mechanization is "
+                              "singular at the poles)");
+    }
     init.p_llh = Eigen::Vector3d(pos->x() * u::kDegToRad, pos->y() * u::kDegToRad, pos->z());
   }
   f.vector3(root, "", "initvel", 1.0, kAny, false, init.v_n);

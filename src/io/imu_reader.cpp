@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "tandem/imu/plausibility.h"
 #include "text_reader.h"
 #include "text_writer.h"
 
@@ -40,6 +41,16 @@ std::optional<Error> parseSixAfterTime(const LineReader& reader,
   return std::nullopt;
 }
 
+// A corrupt record, not a measurement: rates far beyond any sensor's range (imu/plausibility.h).
+std::optional<Error> checkPhysical(const LineReader& reader, const Eigen::Vector3d& w, const Eigen::Vector3d& f) {
+  if (w.cwiseAbs().maxCoeff() <= imu::kImpossibleRate && f.cwiseAbs().maxCoeff() <= imu::kImpossibleForce) {
+    return std::nullopt;
+  }
+  return reader.error("not a physical IMU value: gyro " + detail::exactText(w.cwiseAbs().maxCoeff()) +
+                      " rad/s, accel " + detail::exactText(f.cwiseAbs().maxCoeff()) +
+                      " m/s^2 (expected below 1e4 rad/s and 1e6 m/s^2): a corrupt record or a wrong unit");
+}
+
 Error noData(const LineReader& reader, const char* layout) {
   return reader.errorAt(0, std::string("no data rows (expected lines of ") + layout + ")");
 }
@@ -70,6 +81,9 @@ Result<imu::ImuLog> readImuIncrements(const std::string& path, double nominal_ra
         sample.dt = log.empty() ? first_dt : secondsBetween(log.back().t, sample.t);
         sample.dtheta_b = Eigen::Vector3d(values[0], values[1], values[2]);
         sample.dv_b = Eigen::Vector3d(values[3], values[4], values[5]);
+        if (sample.dt > 0.0) {
+          if (auto e = checkPhysical(reader, sample.dtheta_b / sample.dt, sample.dv_b / sample.dt)) return e;
+        }
         log.push_back(sample);
         return std::nullopt;
       });
@@ -126,6 +140,7 @@ Result<std::vector<imu::ImuRateSample>> readImuRatesCsv(const std::string& path,
         if (auto e = times.check(sample.t)) return e;
         sample.w_ib = Eigen::Vector3d(values[0], values[1], values[2]);
         sample.f_ib = Eigen::Vector3d(values[3], values[4], values[5]);
+        if (auto e = checkPhysical(reader, sample.w_ib, sample.f_ib)) return e;
         samples.push_back(sample);
         return std::nullopt;
       });

@@ -18,6 +18,8 @@ constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
 }  // namespace
 
 Result<LineReader> LineReader::open(const std::string& path) {
+  std::error_code dir_ec;
+  if (std::filesystem::is_directory(path, dir_ec)) return fileError(path, 0, "is a directory, expected a text file");
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) return fileError(path, 0, std::string("cannot open (") + std::strerror(errno) + ")");
   LineReader reader;
@@ -44,9 +46,15 @@ bool LineReader::refill() {
     return false;
   }
   end_ += n;
-  if (at_file_start_ && end_ >= kUtf8Bom.size()) {
+  if (at_file_start_) {
     // A UTF-8 byte-order mark is not part of the first field.
-    if (std::string_view(buffer_.data(), kUtf8Bom.size()) == kUtf8Bom) begin_ = kUtf8Bom.size();
+    if (end_ >= kUtf8Bom.size() && std::string_view(buffer_.data(), kUtf8Bom.size()) == kUtf8Bom) {
+      begin_ = kUtf8Bom.size();
+    }
+    // Classic Mac line ends (CR only): a first block with a CR and no LF.
+    terminator_ = std::memchr(buffer_.data(), '\n', end_) == nullptr && std::memchr(buffer_.data(), '\r', end_) != nullptr
+                      ? '\r'
+                      : '\n';
     at_file_start_ = false;
   }
   return true;
@@ -55,7 +63,7 @@ bool LineReader::refill() {
 bool LineReader::next(std::string_view& line) {
   while (true) {
     const char* data = buffer_.data();
-    const void* newline = std::memchr(data + begin_, '\n', end_ - begin_);
+    const void* newline = std::memchr(data + begin_, terminator_, end_ - begin_);
     if (newline != nullptr || (eof_ && begin_ < end_)) {
       const std::size_t stop =
           newline != nullptr ? static_cast<std::size_t>(static_cast<const char*>(newline) - data) : end_;
@@ -199,11 +207,27 @@ std::optional<std::int64_t> parseTimeNs(std::string_view field) {
   return std::llround(*seconds * 1e9);
 }
 
+std::string printable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte < 0x7F) {
+      out.push_back(c);
+    } else {  // control and non-ASCII bytes are shown, never echoed raw to a terminal
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02X", byte);
+      out += hex;
+    }
+  }
+  return out;
+}
+
 std::string quoted(std::string_view field) {
   if (field.empty()) return "an empty field";
   constexpr std::size_t kMax = 40;
-  if (field.size() > kMax) return "'" + std::string(field.substr(0, kMax)) + "...'";
-  return "'" + std::string(field) + "'";
+  if (field.size() > kMax) return "'" + printable(field.substr(0, kMax)) + "...'";
+  return "'" + printable(field) + "'";
 }
 
 std::optional<std::string> parseFiniteColumns(const std::vector<std::string_view>& fields,

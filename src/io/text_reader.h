@@ -64,6 +64,7 @@ class LineReader {
   bool at_file_start_ = true;
   bool eof_ = false;
   bool read_failed_ = false;
+  char terminator_ = '\n';  // '\r' for a file with CR-only line ends
   std::size_t size_bytes_ = 0;
   long line_number_ = 0;
 };
@@ -81,7 +82,9 @@ void splitFields(std::string_view line, std::vector<std::string_view>& fields);
 std::optional<double> parseDouble(std::string_view field);
 std::optional<std::int64_t> parseTimeNs(std::string_view field);
 
-// Quotes a field for an error message, shortened if long.
+// The text with control and non-ASCII bytes as \xNN (safe to print).
+std::string printable(std::string_view text);
+// Quotes a field for an error message (printable, shortened if long).
 std::string quoted(std::string_view field);
 
 // Reads `count` finite numbers from fields[first .. first+count) into out.

@@ -1,21 +1,41 @@
 #include "text_writer.h"
 
+#include <pthread.h>
+#include <unistd.h>
+
+#include <csignal>
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <utility>
 
+#include "pending_files_registry.h"
+
 namespace tandem::io::detail {
 
 Result<AtomicTextFile> AtomicTextFile::open(const std::string& path) {
   AtomicTextFile out;
   out.path_ = path;
-  out.tmp_path_ = path + ".tmp";
-  out.file_ = std::fopen(out.tmp_path_.c_str(), "wb");
+  // The termination signals wait while the temporary is created and recorded: a handler that runs
+  // in between would miss it (a left-over temporary).
+  sigset_t termination, previous;
+  sigemptyset(&termination);
+  for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&termination, s);
+  pthread_sigmask(SIG_BLOCK, &termination, &previous);
+  // "x": created exclusively (C11 / glibc), so no existing file is ever replaced by the temporary.
+  int open_errno = 0;
+  for (int k = 0; k < 100 && out.file_ == nullptr; ++k) {
+    out.tmp_path_ = k == 0 ? path + ".tmp" : path + "." + std::to_string(::getpid()) + "-" + std::to_string(k) + ".tmp";
+    out.file_ = std::fopen(out.tmp_path_.c_str(), "wbx");
+    open_errno = errno;
+    if (out.file_ == nullptr && open_errno != EEXIST) break;
+  }
+  if (out.file_ != nullptr) out.pending_slot_ = registerPendingTemporary(out.tmp_path_);
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   if (out.file_ == nullptr) {
-    return fileError(path, 0,
-                     std::string("cannot open for writing (") + std::strerror(errno) + ")");
+    return fileError(path, 0, std::string("cannot open for writing (") + std::strerror(open_errno) + ")");
   }
   out.buffer_.reserve(kFlushBytes + 4096);
   return out;
@@ -26,7 +46,8 @@ AtomicTextFile::AtomicTextFile(AtomicTextFile&& other) noexcept
       tmp_path_(std::move(other.tmp_path_)),
       file_(std::exchange(other.file_, nullptr)),
       buffer_(std::move(other.buffer_)),
-      failed_(other.failed_) {}
+      failed_(other.failed_),
+      pending_slot_(std::exchange(other.pending_slot_, -1)) {}
 
 AtomicTextFile& AtomicTextFile::operator=(AtomicTextFile&& other) noexcept {
   if (this != &other) {
@@ -36,6 +57,7 @@ AtomicTextFile& AtomicTextFile::operator=(AtomicTextFile&& other) noexcept {
     file_ = std::exchange(other.file_, nullptr);
     buffer_ = std::move(other.buffer_);
     failed_ = other.failed_;
+    pending_slot_ = std::exchange(other.pending_slot_, -1);
   }
   return *this;
 }
@@ -47,6 +69,7 @@ void AtomicTextFile::discard() {
   std::fclose(file_);
   file_ = nullptr;
   std::remove(tmp_path_.c_str());
+  releasePendingTemporary(std::exchange(pending_slot_, -1));
 }
 
 void AtomicTextFile::flush() {
@@ -145,13 +168,14 @@ Status AtomicTextFile::commit() {
   if (close_result != 0) failed_ = true;
   if (failed_) {
     std::remove(tmp_path_.c_str());
+    releasePendingTemporary(std::exchange(pending_slot_, -1));
     return fileError(path_, 0, "write failed (disk full?); nothing written");
   }
-  if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(tmp_path_.c_str());
-    return fileError(path_, 0, "cannot replace the file (" + reason + "); nothing written");
-  }
+  const bool renamed = std::rename(tmp_path_.c_str(), path_.c_str()) == 0;
+  const std::string reason = renamed ? "" : std::strerror(errno);
+  if (!renamed) std::remove(tmp_path_.c_str());
+  releasePendingTemporary(std::exchange(pending_slot_, -1));
+  if (!renamed) return fileError(path_, 0, "cannot replace the file (" + reason + "); nothing written");
   return Ok{};
 }
 

@@ -3,8 +3,12 @@
 // formatting (std::to_chars, no locale, no iostreams) shared by every writer.
 //
 // AtomicTextFile writes "<path>.tmp" and renames it onto <path> in commit();
-// until then an existing <path> is untouched. Destroying an uncommitted file
-// removes the temporary. Write errors are remembered and reported by commit().
+// until then an existing <path> is untouched. The temporary is created
+// exclusively: an existing "<path>.tmp" (a user's file, a leftover) is never
+// touched, another free name "<path>.<pid>-<k>.tmp" is used instead.
+// Destroying an uncommitted file removes the temporary, and so does a signal
+// handler that calls io::removePendingTemporaries(). Write errors are
+// remembered and reported by commit().
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -58,6 +62,7 @@ class AtomicTextFile {
   std::FILE* file_ = nullptr;
   std::string buffer_;
   bool failed_ = false;
+  int pending_slot_ = -1;  // in the signal-cleanup table (pending_files.h)
 };
 
 // Text of one double, as appendExact / appendFixed write it (for YAML and tests).

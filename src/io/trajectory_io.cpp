@@ -45,7 +45,8 @@ constexpr int kAngleDecimals = 9;
 void appendState(detail::AtomicTextFile& out, const NavState& s, char sep) {
   out.appendFixed(s.p_llh.x() * units::kRadToDeg, kLatLonDecimals);
   out.appendChar(sep);
-  out.appendFixed(s.p_llh.y() * units::kRadToDeg, kLatLonDecimals);
+  // Longitude in (-180, 180] however far the integration has wound it (across the antimeridian).
+  out.appendFixed(std::remainder(s.p_llh.y(), 2.0 * units::kPi) * units::kRadToDeg, kLatLonDecimals);
   out.appendChar(sep);
   out.appendFixed(s.p_llh.z(), kHeightDecimals);
   for (int k = 0; k < 3; ++k) {

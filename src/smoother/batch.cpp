@@ -24,6 +24,7 @@ void accumulateSummary(const ceres::Solver::Summary& s, BatchStats& stats) {
   stats.iterations += static_cast<int>(s.iterations.size());
   stats.final_cost = s.final_cost;
   stats.converged = s.termination_type == ceres::CONVERGENCE;
+  if (s.termination_type == ceres::FAILURE && stats.failure.empty()) stats.failure = s.message;
 }
 
 // Ceres' covariance of every node's (nav, sensors) pair in the tangent space.
@@ -153,6 +154,17 @@ BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
       options.initializer == BatchInitializer::kFilter
           ? filterNodes(sched, log, gnss, initial, P0, options)
           : deadReckonedNodes(sched, gnss, initial, options);
+  if (!P0.allFinite()) {
+    stats.failure = "the initial covariance is not finite";
+    return result;
+  }
+  for (std::size_t k = 0; k < init.size(); ++k) {  // Ceres aborts on a non-finite parameter block
+    if (!ekf::isFinite(init[k])) {
+      stats.failure = "the initial value of node " + std::to_string(k) + " (t = " +
+                      std::to_string(sched.nodes[k].t.seconds()) + " s) is not finite";
+      return result;
+    }
+  }
   ChainGraph graph(options, gnss);
   for (std::size_t k = 0; k < sched.nodes.size(); ++k) {
     graph.addNode(sched.nodes[k], init[k], k > 0 ? &sched.intervals[k - 1] : nullptr);
@@ -163,6 +175,7 @@ BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
 
   const auto t_solve = std::chrono::steady_clock::now();
   accumulateSummary(graph.solve(options.max_iterations, options.function_tolerance), stats);
+  if (!stats.failure.empty()) return result;
   for (int round = 0; round < options.max_reintegration_rounds; ++round) {
     const std::size_t n = graph.reintegrateWhereNeeded();
     stats.reintegrated += n;
@@ -175,6 +188,7 @@ BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
     accumulateSummary(graph.solve(options.max_iterations, options.function_tolerance), stats);
   }
   stats.solve_s = secondsSince(t_solve);
+  if (!stats.failure.empty()) return result;
 
   const auto t_cov = std::chrono::steady_clock::now();
   result.nodes.resize(graph.size());

@@ -1,5 +1,8 @@
 #include "tandem/smoother/chain_graph.h"
 
+#include <cmath>
+#include <string>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -213,8 +216,41 @@ ceres::Solver::Summary ChainGraph::solve(int max_iterations, double function_tol
   o.minimizer_progress_to_stdout = false;
   o.initial_trust_region_radius = options_.initial_trust_region_radius;
   ceres::Solver::Summary summary;
+  // Health guard: Ceres CHECK-fails (aborts) on non-finite parameters, so they never reach it.
+  if (const std::string bad = nonFiniteNode(); !bad.empty()) {
+    summary.termination_type = ceres::FAILURE;
+    summary.message = bad + " before the solve";
+    return summary;
+  }
+  double cost = 0.0;
+  problem_->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+  if (!std::isfinite(cost)) {
+    summary.termination_type = ceres::FAILURE;
+    summary.message = "the cost is not finite at the initial values";
+    return summary;
+  }
   ceres::Solve(o, problem_.get(), &summary);
+  if (const std::string bad = nonFiniteNode(); !bad.empty()) {
+    summary.termination_type = ceres::FAILURE;
+    summary.message = bad + " after the solve";
+  }
   return summary;
+}
+
+std::string ChainGraph::nonFiniteNode() const {
+  for (std::size_t k = 0; k < nodes_.size(); ++k) {
+    const ChainNode& n = nodes_[k];
+    const auto finite = [](const auto& a) {
+      for (const double v : a) {
+        if (!std::isfinite(v)) return false;
+      }
+      return true;
+    };
+    if (!finite(n.nav) || !finite(n.sensors)) {
+      return "node " + std::to_string(k) + " (t = " + std::to_string(n.t.seconds()) + " s) is not finite";
+    }
+  }
+  return "";
 }
 
 std::size_t ChainGraph::reintegrateWhereNeeded() {

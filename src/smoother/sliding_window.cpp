@@ -45,21 +45,31 @@ class Window {
         mech_lag_(initial.nav) {}
 
   void run(const ekf::FilterState& initial, const ekf::StateMatrix& P0) {
+    if (!ekf::isFinite(initial) || !P0.allFinite()) {
+      stats_.failure = "the initial state or its covariance is not finite";
+      return;
+    }
     graph_.addNode(sched_.nodes[0], initial, nullptr, false);
     graph_.addInitialPrior(P0);
     gateGnss(sched_.nodes[0], P0);
     first_index_ = 0;
     solveNewest();
-    for (std::size_t k = 1; k < sched_.nodes.size(); ++k) {
+    for (std::size_t k = 1; k < sched_.nodes.size() && stats_.failure.empty(); ++k) {
       // Causal output up to the new node, and its initial value, from the newest estimate.
       const NodeEstimate& newest = newest_;
       ekf::FilterState predicted = newest.state;
       predicted.nav = propagateInterval(mech_rt_, newest.state, sched_.intervals[k - 1], false,
                                         [&](const NavState& s) { emitRealtime(s, newest); });
       predicted.nav.t = sched_.nodes[k].t;
+      if (!ekf::isFinite(predicted)) {  // Ceres aborts on a non-finite parameter block: never give it one
+        stats_.failure = "the IMU prediction to node " + std::to_string(k) + " (t = " +
+                         std::to_string(predicted.nav.t.seconds()) + " s) is not finite";
+        return;
+      }
       graph_.addNode(sched_.nodes[k], predicted, &sched_.intervals[k - 1], false);
       gateGnss(sched_.nodes[k], graph_.predictNewest(newest_.P));
       solveNewest();
+      if (!stats_.failure.empty()) return;
       if (sched_.intervals[k - 1].output_at_end.back()) realtime_(newest_.state, newest_.P);
       while (graph_.size() > 1 &&
              secondsBetween(graph_.node(0).t, graph_.node(graph_.size() - 1).t) >
@@ -67,6 +77,7 @@ class Window {
         leaveOldest();
       }
     }
+    if (!stats_.failure.empty()) return;  // nothing more to emit: the caller discards the outputs
     // The realtime tail after the last node, then the last window, fully smoothed.
     propagateInterval(mech_rt_, newest_.state, sched_.tail, true,
                       [&](const NavState& s) { emitRealtime(s, newest_); });
@@ -102,8 +113,10 @@ class Window {
           graph_.solve(options_.window_max_iterations, options_.window_function_tolerance);
       iterations += static_cast<int>(s.iterations.size());
       ++stats_.solves;
+      if (s.termination_type == ceres::FAILURE && stats_.failure.empty()) stats_.failure = s.message;
     };
     solve();
+    if (!stats_.failure.empty()) return;
     const OutlierCounts c = graph_.testGnss(graph_.size() - 1, graph_.size());
     add(c);
     const std::size_t re = graph_.reintegrateWhereNeeded();

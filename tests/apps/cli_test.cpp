@@ -14,6 +14,7 @@
 #include "tandem/io/trajectory_io.h"
 
 #include "../io/io_test_support.h"
+#include "app_test_support.h"
 
 namespace tandem::app {
 namespace {
@@ -25,20 +26,13 @@ using io::testing::TempDir;
 
 // A 60 s tactical drive with 1 Hz GNSS, written by `tandem sim`.
 fs::path simulatedCase(const fs::path& dir) {
-  const fs::path scenario = dir / "scenario.yaml";
-  std::ofstream(scenario) << "name: cli\nseed: 3\nstart_time_s: 5000.0\n"
-                             "initial: {lat_deg: 45.0, lon_deg: 7.0, h_m: 300.0, yaw_deg: 30.0, speed_m_s: 0.0}\n"
-                             "imu: {rate_hz: 100, grade: tactical}\n"
-                             "gnss: {rate_hz: 1, lever_arm_m: [0.5, 0.1, -1.0]}\n"
-                             "segments:\n  - {type: static, duration_s: 10}\n"
-                             "  - {type: accelerate, duration_s: 10, speed_m_s: 10}\n"
-                             "  - {type: turn, duration_s: 10, angle_deg: 90}\n  - {type: cruise, duration_s: 30}\n";
-  std::ostringstream out, err;
-  SimOptions o;
-  o.scenario_path = scenario.string();
-  o.out_dir = (dir / "data").string();
-  EXPECT_EQ(simCommand(o, out, err), 0) << err.str();
-  return dir / "data";
+  return testing::simulateInto(dir, "name: cli\nseed: 3\nstart_time_s: 5000.0\n"
+                                       "initial: {lat_deg: 45.0, lon_deg: 7.0, h_m: 300.0, yaw_deg: 30.0, speed_m_s: 0.0}\n"
+                                       "imu: {rate_hz: 100, grade: tactical}\n"
+                                       "gnss: {rate_hz: 1, lever_arm_m: [0.5, 0.1, -1.0]}\n"
+                                       "segments:\n  - {type: static, duration_s: 10}\n"
+                                       "  - {type: accelerate, duration_s: 10, speed_m_s: 10}\n"
+                                       "  - {type: turn, duration_s: 10, angle_deg: 90}\n  - {type: cruise, duration_s: 30}\n");
 }
 
 // `tandem run` on the simulated case's config with these estimators, writing to out_dir.
@@ -100,7 +94,6 @@ TEST(Cli, SimRunEvalEndToEnd) {
 }
 
 TEST(Cli, WindowWritesTheLaggedAndTheCausalStream) {
-  if (!estimatorAvailable("window")) GTEST_SKIP() << "a build without the smoother";
   const TempDir tmp;
   const fs::path& dir = tmp.path();
   const fs::path data = simulatedCase(dir);

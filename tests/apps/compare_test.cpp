@@ -17,6 +17,7 @@
 #include "tandem/io/gnss_reader.h"
 
 #include "../io/io_test_support.h"
+#include "app_test_support.h"
 
 namespace tandem::app {
 namespace {
@@ -28,22 +29,15 @@ using io::testing::TempDir;
 
 // 100 s automotive-grade drive (100 Hz IMU, 1 Hz GNSS with velocity), turns at 40-50 s and 70-78 s.
 fs::path simulatedCase(const fs::path& dir) {
-  const fs::path scenario = dir / "scenario.yaml";
-  std::ofstream(scenario) << "name: compare\nseed: 7\nstart_time_s: 5000.0\n"
-                             "initial: {lat_deg: 30.5, lon_deg: 114.3, h_m: 20.0, yaw_deg: 10.0, speed_m_s: 0.0}\n"
-                             "imu: {rate_hz: 100, grade: automotive}\n"
-                             "gnss: {rate_hz: 1, lever_arm_m: [1.0, 0.2, -1.2]}\n"
-                             "segments:\n  - {type: static, duration_s: 10}\n"
-                             "  - {type: accelerate, duration_s: 10, speed_m_s: 12}\n"
-                             "  - {type: cruise, duration_s: 20}\n  - {type: turn, duration_s: 10, angle_deg: 90}\n"
-                             "  - {type: cruise, duration_s: 20}\n  - {type: turn, duration_s: 8, angle_deg: -60}\n"
-                             "  - {type: cruise, duration_s: 22}\n";
-  std::ostringstream out, err;
-  SimOptions o;
-  o.scenario_path = scenario.string();
-  o.out_dir = (dir / "data").string();
-  EXPECT_EQ(simCommand(o, out, err), 0) << err.str();
-  return dir / "data";
+  return testing::simulateInto(dir, "name: compare\nseed: 7\nstart_time_s: 5000.0\n"
+                                       "initial: {lat_deg: 30.5, lon_deg: 114.3, h_m: 20.0, yaw_deg: 10.0, speed_m_s: 0.0}\n"
+                                       "imu: {rate_hz: 100, grade: automotive}\n"
+                                       "gnss: {rate_hz: 1, lever_arm_m: [1.0, 0.2, -1.2]}\n"
+                                       "segments:\n  - {type: static, duration_s: 10}\n"
+                                       "  - {type: accelerate, duration_s: 10, speed_m_s: 12}\n"
+                                       "  - {type: cruise, duration_s: 20}\n  - {type: turn, duration_s: 10, angle_deg: 90}\n"
+                                       "  - {type: cruise, duration_s: 20}\n  - {type: turn, duration_s: 8, angle_deg: -60}\n"
+                                       "  - {type: cruise, duration_s: 22}\n");
 }
 
 const std::vector<std::string> kOutages = {"5040:5055", "5068:5080"};

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <tuple>
 
@@ -209,6 +211,42 @@ TEST(Robustness, ALongRunOfRejectionsReopensTheGate) {
   const NavState& truth_end = o.truth.back();
   const double north = geodesy::nedFromLlhDelta(truth_end.p_llh, r.ekf_states.back().nav.p_llh).x();
   EXPECT_NEAR(north, 30.0, 1.0);
+}
+
+}  // namespace
+}  // namespace tandem::ekf
+
+namespace tandem::ekf {
+namespace {
+
+// The health guard: a corrupt IMU sample stops the run where the state broke, before any observer
+// sees a non-finite state (was: NaN in every later row, and NaN innovations counted as accepted).
+TEST(Health, ANonFiniteStateStopsTheRunBeforeAnyObserverSeesIt) {
+  sim::SimOutput o = simulateOrDie(testing::drive120(imu::ImuGrade::kTactical, 31));
+  const std::size_t k = o.imu_measured.size() / 3;
+  o.imu_measured[k].dtheta_b.y() = std::numeric_limits<double>::quiet_NaN();
+  struct AllFinite : FilterObserver {
+    std::size_t outputs = 0, broken = 0, gnss = 0;
+    void onOutput(const Ekf& e) override {
+      ++outputs;
+      broken += isFinite(e.estimate()) && e.covariance().allFinite() ? 0 : 1;
+    }
+    void onGnss(const Ekf&, const GnssEpoch&, const UpdateResult& r) override {
+      ++gnss;
+      broken += std::isfinite(r.nis) ? 0 : 1;
+    }
+  } probe;
+  const EkfOptions opt = driveOptions(imu::ImuGrade::kTactical, EkfOptions::Mode::kFeedback, true, kLever);
+  Ekf filter(testing::perturbedStart(o.truth.front(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()),
+             initialCovariance(opt.noise), opt);
+  const FilterRunSummary summary = runFilter(o.imu_measured, o.gnss, filter, probe);
+  EXPECT_TRUE(summary.failed);
+  EXPECT_EQ(summary.failed_sample, k);
+  EXPECT_EQ(summary.failure, "propagation");
+  EXPECT_EQ(summary.failed_at, o.imu_measured[k].t);
+  EXPECT_EQ(probe.broken, 0u);
+  EXPECT_GT(probe.outputs, 0u);
+  EXPECT_LT(probe.outputs, o.imu_measured.size());
 }
 
 }  // namespace

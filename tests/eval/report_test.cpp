@@ -88,3 +88,30 @@ TEST(Report, MarkdownHasTheTables) {
 
 }  // namespace
 }  // namespace tandem::eval
+
+namespace tandem::eval {
+namespace {
+
+// Nothing scored (no fixed GNSS epoch, no reference): the report shows "–" where metrics.json has null,
+// never "0.000" (issue 13, item 11); the warnings are listed.
+TEST(Report, NothingScoredShowsDashesAsTheJsonHasNulls) {
+  ReportContext c;
+  c.title = "t";
+  ReportEstimator e;
+  e.metrics.name = "ekf";
+  c.estimators.push_back(e);
+  c.warnings = {"nothing scored: no fixed epoch"};
+  const std::string md = reportMarkdown(c);
+  const std::size_t row = md.find("| ekf | 0/0 |");
+  ASSERT_NE(row, std::string::npos) << md;
+  const std::string line = md.substr(row, md.find('\n', row) - row);
+  EXPECT_EQ(line.find("0.000"), std::string::npos) << line;
+  EXPECT_NE(line.find("| – | – | – | – |"), std::string::npos) << line;
+  EXPECT_NE(md.find("## Warnings\n\n- nothing scored: no fixed epoch"), std::string::npos) << md;
+  const std::string json = metricsJson(c);
+  EXPECT_NE(json.find("\"h_rms_m\": null"), std::string::npos) << json;
+  EXPECT_NE(runJson(c).find("nothing scored"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tandem::eval

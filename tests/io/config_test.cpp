@@ -166,7 +166,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"partial_position", "imu: {file: a, rate_hz: 1}\ninitial:\n  lat_deg: 51\n",
                   {"bad.yaml:3:", "missing required key 'lon_deg' in 'initial'"}},
         BadConfig{"latitude_range", "imu: {file: a, rate_hz: 1}\ninitial: {lat_deg: 91, lon_deg: 0, h_m: 0}\n",
-                  {"bad.yaml:2:", "latitude in [-90, 90]"}},
+                  {"bad.yaml:2:", "latitude in [-89.9, 89.9]"}},
         BadConfig{"duplicate", "imu:\n  file: a\n  rate_hz: 1\n  rate_hz: 2\n", {"bad.yaml:4:", "duplicate key 'rate_hz'"}},
         BadConfig{"section_not_map", "imu: imu.txt\n", {"bad.yaml:1:", "expected 'imu' to be a map"}},
         BadConfig{"reserved_not_map", "imu: {file: a, rate_hz: 1}\nekf: 3\n", {"bad.yaml:2:", "'ekf' to be a map"}},

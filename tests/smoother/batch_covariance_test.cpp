@@ -140,5 +140,29 @@ TEST(RobustGnss, OutliersAreDroppedAndCounted) {
   EXPECT_LT(c_err, 0.3);
 }
 
+// A non-finite IMU sample (e.g. a corrupt record given to the library directly): the smoothers stop
+// with a failure that names the node, instead of Ceres' CHECK abort (issue 13, item 2).
+TEST(SmootherHealth, ANonFiniteStateIsAFailureNotAnAbort) {
+  sim::SimOutput sim = shortDrive();
+  const std::size_t k = sim.imu_measured.size() / 2;
+  sim.imu_measured[k].dv_b.x() = 1e300 * 1e300;  // inf
+  const SmootherOptions so = testing::smootherOptionsFor(imu::ImuGrade::kAutomotive, true);
+  const BatchResult batch = runBatch(sim.imu_measured, sim.gnss, testing::driveStart(sim),
+                                     testing::initialCovariance(so.noise), so);
+  EXPECT_NE(batch.stats.failure.find("is not finite"), std::string::npos) << batch.stats.failure;
+  std::size_t non_finite_rows = 0;
+  const WindowStats ws = runWindow(
+      sim.imu_measured, sim.gnss, testing::driveStart(sim), testing::initialCovariance(so.noise), so,
+      [&](const ekf::FilterState& x, const ekf::StateMatrix&) { non_finite_rows += ekf::isFinite(x) ? 0 : 1; },
+      [](const ekf::FilterState&, const ekf::StateMatrix&) {});
+  EXPECT_NE(ws.failure.find("is not finite"), std::string::npos) << ws.failure;
+  EXPECT_EQ(non_finite_rows, 0u) << "the lagged stream stops before a broken node";
+  // The same drive without the corrupt sample has no failure.
+  sim.imu_measured[k].dv_b.x() = 0.0;
+  const BatchResult fine = runBatch(sim.imu_measured, sim.gnss, testing::driveStart(sim),
+                                    testing::initialCovariance(so.noise), so);
+  EXPECT_TRUE(fine.stats.failure.empty()) << fine.stats.failure;
+}
+
 }  // namespace
 }  // namespace tandem::smoother

@@ -62,6 +62,7 @@ struct UpdateResult {
   bool accepted = false;
   bool forced = false;  // accepted by the re-opened gate
   bool gated = false;   // rejected by the NIS gate
+  bool non_finite = false;  // innovation or its covariance not finite: not applied (the state is broken)
   double nis = 0.0;
   int dim = 0;
   MeasVector innovation;      // y = z - H dx: position NED [m], then velocity NED [m/s]
@@ -73,6 +74,7 @@ struct EkfStats {
   std::size_t rejected = 0;
   std::size_t reopened = 0;
   std::size_t health_repairs = 0;  // covariance made symmetric positive definite again
+  std::size_t non_finite = 0;      // updates refused because their innovation was not finite
   std::size_t nhc_updates = 0;
   std::size_t nhc_rejected = 0;
   std::size_t zupt_updates = 0;   // zero-velocity + zero-rate pairs applied
@@ -101,6 +103,9 @@ class Ekf {
   const StateMatrix& covariance() const { return P_; }
   const Transition& lastTransition() const { return transition_; }
   const EkfStats& stats() const { return stats_; }
+  // Numerical health: the nominal state, the error estimate and the covariance
+  // diagonal are all finite (checked by runFilter after every step and update).
+  bool finite() const;
   Timestamp time() const { return nominal_.nav.t; }
   // The correction of the last accepted update (in feedback mode: what was
   // fed back into the nominal state).

@@ -49,6 +49,9 @@ struct FilterState {
   SensorErrors sensors;
 };
 
+// Every number of the state is finite (the estimators' health guard).
+bool isFinite(const FilterState& s);
+
 // nominal (+) dx: position through the curvilinear map, attitude on the left.
 FilterState applyCorrection(const FilterState& nominal, const StateVector& dx);
 // a (-) b, the inverse of applyCorrection to first order (used by tests and RTS).

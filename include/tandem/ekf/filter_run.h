@@ -7,6 +7,7 @@
 // IMU sample end at or after each multiple of 1/nhc_rate_hz from the start;
 // with options.zupt the zero-velocity/zero-rate pair at most every
 // 1/zupt_rate_hz while the IMU window is static.
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -55,10 +56,17 @@ struct FilterRunSummary {
   std::size_t outputs = 0;
   std::size_t gnss_epochs = 0;  // epochs inside the run
   EkfStats stats;
+  // Numerical failure: the state or covariance became non-finite. The run stops
+  // there, before the broken state reaches any observer callback.
+  bool failed = false;
+  Timestamp failed_at;               // time of the step or update that broke it
+  std::size_t failed_sample = 0;     // index into the IMU log of the sample being processed
+  std::string failure;               // "propagation", "GNSS update", "NHC update", "ZUPT/ZARU update"
 };
 
 // Runs from ekf.time() to the end of the log (GNSS epochs at or before the
 // start are not used; an epoch exactly at the start is applied first).
+// Stops at the first non-finite state (summary.failed).
 FilterRunSummary runFilter(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss, Ekf& ekf,
                            FilterObserver& observer);
 

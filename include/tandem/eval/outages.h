@@ -28,6 +28,8 @@ struct PeriodicOutages {
   double start_s = 0.0, length_s = 0.0, period_s = 0.0;
 };
 Result<PeriodicOutages> parsePeriodicOutages(const std::string& spec);
+// The outages START + k PERIOD (+ LENGTH) after first_epoch that start before last_epoch (the last one may
+// run past it, as an --outage-at over the same stretch would).
 std::vector<Interval> expandPeriodic(const PeriodicOutages& p, Timestamp first_epoch, Timestamp last_epoch);
 
 // Splits the epochs into those kept (given to the estimators) and those withheld.

@@ -43,6 +43,7 @@ struct ReportContext {
   std::vector<std::string> plots;            // file names relative to the report
   std::string kml;                           // file name relative to the report ("" = none)
   std::string plot_note;                     // e.g. why the plots are missing
+  std::vector<std::string> warnings;         // input plausibility (also printed on stderr)
 };
 
 std::string metricsJson(const ReportContext& context);

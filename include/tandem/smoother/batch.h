@@ -39,6 +39,7 @@ struct BatchStats {
   bool covariance_ok = false;
   double build_s = 0.0, solve_s = 0.0, covariance_s = 0.0;
   std::string solver_report;  // Ceres' FullReport of the first solve
+  std::string failure;        // non-empty: a solve failed (non-finite state or cost); the nodes are not usable
 };
 
 struct BatchResult {

@@ -128,7 +128,11 @@ class ChainGraph {
   // The initial-state prior on the first node: P0 in the filter's error coordinates.
   void addInitialPrior(const ekf::StateMatrix& P0);
 
+  // Returns termination FAILURE (with the reason in message) instead of solving when a
+  // node or the cost is not finite, and when the solve leaves a node non-finite.
   ceres::Solver::Summary solve(int max_iterations, double function_tolerance);
+  // "node k (t = ... s) is not finite" for the first such node, else empty.
+  std::string nonFiniteNode() const;
   // Re-integrates the IMU factors whose start node's sensors moved beyond the thresholds.
   std::size_t reintegrateWhereNeeded();
   // Chi-square test of the GNSS factors of nodes [first, end) without their loss.

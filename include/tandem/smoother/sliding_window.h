@@ -50,6 +50,7 @@ struct WindowStats {
   double wall_s = 0.0;   // whole run, wall clock
   std::vector<double> node_solve_s;  // per node: solver CPU time of all its solves
   std::vector<int> node_iterations;  // per node: iterations of all its solves
+  std::string failure;  // non-empty: a solve failed (non-finite state or cost); the run stopped there
 };
 
 WindowStats runWindow(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,

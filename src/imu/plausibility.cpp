@@ -1,0 +1,93 @@
+#include "tandem/imu/plausibility.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace tandem::imu {
+namespace {
+
+constexpr double kStandardGravity = 9.80665;  // [m/s^2], only to name the unit in messages
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
+  char text[256];
+  std::snprintf(text, sizeof text, format, a, b, c);
+  return text;
+}
+
+// The likely unit mistake behind a median |f| far from gravity.
+std::string forceCause(double median_force, double dt) {
+  const auto near = [](double value, double target) { return value > 0.6 * target && value < 1.6 * target; };
+  if (near(median_force, 1.0)) return "accelerometer in g? (multiply by 9.80665)";
+  if (dt > 0.0 && near(median_force, kStandardGravity * dt)) {
+    return "increments (dv over each interval) read as rates? (imu.format)";
+  }
+  if (dt > 0.0 && near(median_force, kStandardGravity / dt)) {
+    return "rates read as increments? (imu.format)";
+  }
+  return "not m/s^2, or not an accelerometer";
+}
+
+}  // namespace
+
+PlausibilityReport checkPlausibility(const ImuLog& log, double nominal_rate_hz, const std::string& what) {
+  PlausibilityReport r;
+  if (log.empty()) return r;
+  std::vector<double> force, rate, dt;
+  force.reserve(log.size());
+  rate.reserve(log.size());
+  dt.reserve(log.size());
+  std::size_t gyro_over = 0, accel_over = 0;
+  long first_gyro_over = -1, first_accel_over = -1;
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    const ImuSample& s = log[k];
+    if (!(s.dt > 0.0)) continue;
+    const double w = s.dtheta_b.norm() / s.dt;
+    const double f = s.dv_b.norm() / s.dt;
+    rate.push_back(w);
+    force.push_back(f);
+    if (k > 0) dt.push_back(s.dt);
+    if (w > kMaxGyroFullScale && gyro_over++ == 0) first_gyro_over = static_cast<long>(k);
+    if (f > kMaxAccelFullScale && accel_over++ == 0) first_accel_over = static_cast<long>(k);
+  }
+  r.median_force = percentile(force, 0.5);
+  r.p99_rate = percentile(rate, 0.99);
+  r.median_dt = percentile(dt, 0.5);
+  const double nominal_dt = nominal_rate_hz > 0.0 ? 1.0 / nominal_rate_hz : 0.0;
+  const double period = r.median_dt > 0.0 ? r.median_dt : nominal_dt;
+  if (!(r.median_force >= kMinMedianForce && r.median_force <= kMaxMedianForce)) {
+    r.error = what + ": the median specific force is " + fmt("%.4g", r.median_force) +
+              " m/s^2, gravity's 9.8 expected: " + forceCause(r.median_force, period);
+  }
+  if (r.p99_rate > kMaxSustainedRate) {
+    r.warnings.push_back(what + ": 1 % of the samples turn faster than " + fmt("%.3g", r.p99_rate) +
+                         " rad/s (no vehicle or walker does): gyro in deg/s? (multiply by pi/180)");
+  }
+  if (gyro_over > 0) {
+    r.warnings.push_back(what + ": " + std::to_string(gyro_over) +
+                         " samples above 2000 deg/s (the largest common gyro range), the first at t = " +
+                         fmt("%.6f", log[static_cast<std::size_t>(first_gyro_over)].t.seconds()) +
+                         " s: spikes or a wrong unit");
+  }
+  if (accel_over > 0) {
+    r.warnings.push_back(what + ": " + std::to_string(accel_over) +
+                         " samples above 16 g (the largest common accelerometer range), the first at t = " +
+                         fmt("%.6f", log[static_cast<std::size_t>(first_accel_over)].t.seconds()) +
+                         " s: spikes or a wrong unit");
+  }
+  if (r.median_dt > 0.0 && nominal_dt > 0.0 && std::abs(r.median_dt / nominal_dt - 1.0) > 0.1) {
+    r.warnings.push_back(what + ": imu.rate_hz is " + fmt("%.6g", nominal_rate_hz) +
+                         " Hz but the median sample interval is " + fmt("%.6g", r.median_dt) + " s (" +
+                         fmt("%.6g", 1.0 / r.median_dt) + " Hz)");
+  }
+  return r;
+}
+
+}  // namespace tandem::imu
