@@ -31,22 +31,14 @@ Status keepOverlap(const io::RunConfig& config, RunInputs& in) {
                          "] s): check imu.time_offset_s, end_time_s and that both logs use the same time scale");
   }
   std::size_t before = 0, after = 0;
-  std::vector<GnssEpoch> kept;
-  kept.reserve(in.gnss.size());
   for (const GnssEpoch& e : in.gnss) {
-    if (e.t < imu_start) {
-      ++before;
-    } else if (e.t > imu_end) {
-      ++after;
-    } else {
-      kept.push_back(e);
-    }
+    before += e.t < imu_start ? 1 : 0;
+    after += e.t > imu_end ? 1 : 0;
   }
   if (before + after > 0) {
     in.warnings.push_back(config.gnss->file + ": " + std::to_string(before) + " GNSS epochs before and " +
                           std::to_string(after) + " after the IMU log " + imu_span + " are not used");
   }
-  in.gnss = std::move(kept);
   return Ok{};
 }
 

@@ -25,8 +25,8 @@ struct RunInputs {
 };
 
 // Errors (bad input) when the IMU values cannot be in the documented units, when the IMU log is empty after
-// end_time_s, and when no GNSS epoch falls inside the IMU log; GNSS epochs outside the IMU log are dropped
-// with a warning (nothing can be done with them).
+// end_time_s, and when no GNSS epoch falls inside the IMU log; GNSS epochs outside the IMU log are warned
+// about (kept: they set the outage schedule's origin and serve as reference; no estimator uses them).
 Result<RunInputs> loadInputs(const io::RunConfig& config);
 
 // The initial state from the config; missing position/time come from the first

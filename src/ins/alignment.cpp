@@ -85,6 +85,8 @@ Result<AlignmentResult> align(const imu::ImuLog& log, const std::vector<GnssEpoc
     ++first_moving;
   }
   Timestamp static_end = first_moving > 0 ? gnss[first_moving - 1].t : log_start;
+  // GNSS that starts before the IMU log (a receiver switched on first): nothing before the log's start.
+  if (static_end < log_start) static_end = log_start;
   if (secondsBetween(log_start, static_end) > options.max_static_duration) {
     static_end = log_start.plusSeconds(options.max_static_duration);
   }

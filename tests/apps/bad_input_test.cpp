@@ -162,18 +162,27 @@ TEST(BadInput, APolarLatitudeIsAConfigError) {
   EXPECT_NE(r.err.find("initial.lat_deg: expected a latitude in [-89.9, 89.9]"), std::string::npos) << r.err;
 }
 
-// 5. GNSS that starts before the IMU (comma_highway): the early fixes are dropped with a warning (was exit 3).
+// 5. GNSS that starts before the IMU (comma_highway: a start in motion, fixes without velocity, the first
+// one 0.13 s before the first IMU sample): was exit 3 "sample does not start at the state time" from the
+// alignment; now a warning, and every estimator runs from the IMU log's start.
 TEST(BadInput, GnssStartingBeforeTheImuRunsWithAWarning) {
   const TempDir tmp;
-  const fs::path data = smallCase(tmp.path());
+  const fs::path data = testing::simulateInto(
+      tmp.path(), "name: moving\nseed: 6\nstart_time_s: 1000.0\n"
+                  "initial: {lat_deg: 45.0, lon_deg: 7.0, h_m: 300.0, yaw_deg: 30.0, speed_m_s: 12.0}\n"
+                  "imu: {rate_hz: 100, grade: automotive}\n"
+                  "gnss: {rate_hz: 1, lever_arm_m: [0.5, 0.1, -1.0], velocity: false}\n"
+                  "segments:\n  - {type: cruise, duration_s: 10}\n  - {type: turn, duration_s: 10, angle_deg: 90}\n"
+                  "  - {type: cruise, duration_s: 20}\n");
   std::vector<std::string> imu = lines(readAll((data / "imu.txt").string()));
-  imu.erase(imu.begin(), imu.begin() + 50);  // the IMU now starts 0.5 s after the first fix
+  imu.erase(imu.begin(), imu.begin() + 13);  // the IMU now starts 0.13 s after the first fix
   std::ofstream(data / "imu.txt") << joined(imu);
-  editConfig(data / "config.yaml", "time_s:", "  time_s: 1001.0");
-  const Outcome r = run(data / "config.yaml", {"ins", "ekf", "rts", "window", "batch"}, tmp.path() / "out");
+  editConfig(data / "config.yaml", "time_s:", "");
+  editConfig(data / "config.yaml", "align:", "  align: motion");  // as a user without an initial attitude
+  const Outcome r = run(data / "config.yaml", {"ekf", "rts", "window", "batch"}, tmp.path() / "out");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("1 GNSS epochs before and 0 after the IMU log"), std::string::npos) << r.err;
-  for (const char* f : {"ins.csv", "ekf.csv", "rts.csv", "window.csv", "batch.csv"}) {
+  for (const char* f : {"ekf.csv", "rts.csv", "window.csv", "batch.csv"}) {
     EXPECT_GT(lines(readAll((tmp.path() / "out" / f).string())).size(), 3000u) << f;
   }
   expectNoTemporaries(tmp.path() / "out");
