@@ -12,6 +12,18 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(TANDEM_BUILD_TESTS "Build the test suite" ON)
 option(TANDEM_BUILD_BENCH "Build the benchmarks" ON)
+option(TANDEM_FUZZ "Build the libFuzzer targets of the io readers (clang++; docs/fuzzing.md)" OFF)
+
+if(TANDEM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TANDEM_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Every library is instrumented for libFuzzer's coverage and checked by
+  # ASan and UBSan (any UB finding aborts); tests/fuzz links libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
@@ -41,6 +53,9 @@ add_subdirectory(apps)
 
 if(TANDEM_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(TANDEM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(TANDEM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
