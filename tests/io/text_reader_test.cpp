@@ -82,6 +82,23 @@ TEST(LineReader, HandlesCrlfBomAndMissingFinalNewline) {
   EXPECT_EQ(reader.value().lineNumber(), 4);
 }
 
+TEST(LineReader, SmallFileBlockGrowsForLongLinesAndAppendedData) {
+  testing::TempDir dir;
+  const std::string first(10000, 'x');
+  const std::string path = dir.write("grows.txt", first + "\n");
+  Result<LineReader> reader = LineReader::open(path);  // a block for the 10001 bytes
+  ASSERT_TRUE(reader.ok());
+  const std::string second(3 << 20, 'y');  // appended after open, longer than 1 MiB
+  std::ofstream(path, std::ios::app | std::ios::binary) << second << "\nz";
+  std::string_view line;
+  std::vector<std::string> lines;
+  while (reader.value().next(line)) lines.emplace_back(line);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], first);
+  EXPECT_EQ(lines[1], second);
+  EXPECT_EQ(lines[2], "z");
+}
+
 TEST(LineReader, MissingFileNamesThePath) {
   const Result<LineReader> reader = LineReader::open("/nonexistent/dir/imu.txt");
   EXPECT_ERROR_HAS(reader, "/nonexistent/dir/imu.txt", "cannot open");
