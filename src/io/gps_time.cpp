@@ -4,6 +4,16 @@
 
 namespace tandem::io::detail {
 
+std::optional<std::int64_t> plusWeeks(std::int64_t ns, std::int64_t weeks) {
+  std::int64_t week_ns = 0;
+  std::int64_t sum = 0;
+  if (__builtin_mul_overflow(weeks, kNanosecondsPerWeek, &week_ns) ||
+      __builtin_add_overflow(ns, week_ns, &sum)) {
+    return std::nullopt;
+  }
+  return sum;
+}
+
 std::int64_t daysFromCivil(int year, int month, int day) {
   // H. Hinnant, "chrono-Compatible Low-Level Date Algorithms", days_from_civil.
   const std::int64_t y = static_cast<std::int64_t>(year) - (month <= 2 ? 1 : 0);

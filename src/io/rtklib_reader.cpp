@@ -119,11 +119,14 @@ std::optional<std::int64_t> parseCalendar(std::string_view date, std::string_vie
     return std::nullopt;
   }
   const std::optional<std::int64_t> second_ns = detail::parseTimeNs(time.substr(c2 + 1));
-  if (!second_ns || month < 1 || month > 12 || day < 1 || day > 31 || hour < 0 || hour > 23 ||
-      minute < 0 || minute > 59 || *second_ns < 0 || *second_ns >= 61 * kNanosecondsPerSecond) {
+  if (!second_ns || year < detail::kMinCalendarYear || year > detail::kMaxCalendarYear || month < 1 ||
+      month > 12 || day < 1 || day > 31 || hour < 0 || hour > 23 || minute < 0 || minute > 59 ||
+      *second_ns < 0 || *second_ns >= 61 * kNanosecondsPerSecond) {
     return std::nullopt;
   }
-  return detail::nanosecondsSinceGpsEpoch(year, month, day, hour, minute, *second_ns);
+  const std::int64_t ns = detail::nanosecondsSinceGpsEpoch(year, month, day, hour, minute, *second_ns);
+  if (ns < 0) return std::nullopt;  // before the GPS epoch (1980-01-06)
+  return ns;
 }
 
 std::optional<std::int64_t> parseWeekSeconds(std::string_view week_text, std::string_view sow_text) {
@@ -133,7 +136,7 @@ std::optional<std::int64_t> parseWeekSeconds(std::string_view week_text, std::st
       *sow_ns >= detail::kNanosecondsPerWeek) {
     return std::nullopt;
   }
-  return week * detail::kNanosecondsPerWeek + *sow_ns;
+  return detail::plusWeeks(*sow_ns, week);
 }
 
 // Reads the '%' header up to the first data row; the last label line wins.

@@ -4,6 +4,7 @@
 
 #include "io_test_support.h"
 #include "tandem/io/calib_io.h"
+#include "tandem/io/gnss_reader.h"
 
 namespace tandem::io {
 namespace {
@@ -17,6 +18,30 @@ TEST(FuzzFindings, AllanReportThatIsNotAMapIsAnError) {
     EXPECT_ERROR_HAS(readAllanInstability(dir.write("allan.yaml", text)), "allan.yaml", "no drift block");
   }
 }
+
+constexpr const char* kPosHeader =
+    "%  GPST  latitude(deg) longitude(deg) height(m) Q ns sdn(m) sde(m) sdu(m) sdne(m) sdeu(m) sdun(m) "
+    "age(s) ratio\n";
+constexpr const char* kPosValues = " 40.1 -105.1 1601.4 1 21 0.01 0.01 0.01 0 0 0 0 0\n";
+
+// gnss_rtklib_fuzz: a year far from the GPS era overflowed the 64-bit ns of the date (UB).
+TEST(FuzzFindings, RtklibDateOutsideTheGpsEraIsAnError) {
+  const TempDir dir;
+  for (const char* date : {"1012/07/08", "1980/01/05", "2201/01/01", "2147483647/01/01"}) {
+    const std::string text =
+        std::string(kPosHeader) + date + " 19:34:18.499" + kPosValues + "2025/07/08 19:34:18.749" + kPosValues;
+    EXPECT_ERROR_HAS(readRtklibPos(dir.write("gnss.pos", text)), "gnss.pos:2:", "expected the time as");
+  }
+}
+
+// Same for a GPS week number: week * 604800 s in ns overflowed.
+TEST(FuzzFindings, RtklibWeekBeyond64BitNanosecondsIsAnError) {
+  const TempDir dir;
+  const std::string text = std::string(kPosHeader) + "99999999 1000.0" + kPosValues;
+  EXPECT_ERROR_HAS(readRtklibPos(dir.write("gnss.pos", text)), "gnss.pos:2:", "week seconds-of-week");
+}
+
+
 
 }  // namespace
 }  // namespace tandem::io
