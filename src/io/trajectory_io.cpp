@@ -161,8 +161,12 @@ Result<Trajectory> readNavFrom(LineReader& reader) {
           week0 = week_number;
           trajectory.gps_week = static_cast<int>(week_number);
         }
-        const Timestamp t =
-            Timestamp::fromNanoseconds(*sow_ns + (week_number - week0) * detail::kNanosecondsPerWeek);
+        const std::optional<std::int64_t> t_ns = detail::plusWeeks(*sow_ns, week_number - week0);
+        if (!t_ns) {
+          return reader.error("expected a GPS week near the first row's " + std::to_string(week0) +
+                              " and a time that fit in 64-bit ns, found week " + detail::quoted(row[0]));
+        }
+        const Timestamp t = Timestamp::fromNanoseconds(*t_ns);
         if (auto e = times.check(t)) return e;
         trajectory.rows.push_back(TrajectoryRow{stateFromValues(t, v), {}});
         return std::nullopt;

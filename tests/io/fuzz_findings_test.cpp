@@ -5,6 +5,7 @@
 #include "io_test_support.h"
 #include "tandem/io/calib_io.h"
 #include "tandem/io/gnss_reader.h"
+#include "tandem/io/trajectory_io.h"
 
 namespace tandem::io {
 namespace {
@@ -41,6 +42,13 @@ TEST(FuzzFindings, RtklibWeekBeyond64BitNanosecondsIsAnError) {
   EXPECT_ERROR_HAS(readRtklibPos(dir.write("gnss.pos", text)), "gnss.pos:2:", "week seconds-of-week");
 }
 
+// trajectory_nav_fuzz: a week 50000 after the first row's overflowed the row's time.
+TEST(FuzzFindings, NavWeekJumpBeyond64BitNanosecondsIsAnError) {
+  const TempDir dir;
+  const std::string row = " 243258.5 40.1 -105.1 1601.4 0 0 0 0.5 -1.2 170\n";
+  const std::string path = dir.write("ref.nav", "2374" + row + "52374" + row);
+  EXPECT_ERROR_HAS(readI2navNav(path), "ref.nav:2:", "GPS week", "52374");
+}
 
 
 }  // namespace
