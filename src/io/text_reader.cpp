@@ -180,6 +180,7 @@ std::optional<std::int64_t> parseTimeNs(std::string_view field) {
     if (int_digits >= 10) return std::nullopt;  // beyond ~3e9 s: not a time we handle
     whole = whole * 10 + (text[i] - '0');
   }
+  if (whole > 9000000000) return std::nullopt;  // the limit of the double path below: ns fit in 64 bits
   std::size_t frac_digits = 0;
   if (i < text.size() && text[i] == '.') {
     ++i;

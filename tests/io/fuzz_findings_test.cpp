@@ -50,6 +50,12 @@ TEST(FuzzFindings, NavWeekJumpBeyond64BitNanosecondsIsAnError) {
   EXPECT_ERROR_HAS(readI2navNav(path), "ref.nav:2:", "GPS week", "52374");
 }
 
+// A 10-digit time above 9.2e9 s overflowed the exact decimal path of the time parser.
+TEST(FuzzFindings, TimeBeyond64BitNanosecondsIsAnError) {
+  const TempDir dir;
+  const std::string path = dir.write("gnss.txt", "9999999999.5 40.1 -105.1 1601.4 0.01 0.01 0.02\n");
+  EXPECT_ERROR_HAS(readGnssI2nav(path), "gnss.txt:1:");
+}
 
 }  // namespace
 }  // namespace tandem::io
