@@ -1,0 +1,61 @@
+// Inputs found by the fuzz targets (tests/fuzz, docs/fuzzing.md) that crashed
+// a reader or hit undefined behaviour; each must now be a file:line error.
+#include <gtest/gtest.h>
+
+#include "io_test_support.h"
+#include "tandem/io/calib_io.h"
+#include "tandem/io/gnss_reader.h"
+#include "tandem/io/trajectory_io.h"
+
+namespace tandem::io {
+namespace {
+
+using testing::TempDir;
+
+// calib_report_fuzz: an empty allan.yaml threw YAML::InvalidNode out of the reader (std::terminate).
+TEST(FuzzFindings, AllanReportThatIsNotAMapIsAnError) {
+  const TempDir dir;
+  for (const char* text : {"", "42\n", "- 1\n- 2\n", "~\n"}) {
+    EXPECT_ERROR_HAS(readAllanInstability(dir.write("allan.yaml", text)), "allan.yaml", "no drift block");
+  }
+}
+
+constexpr const char* kPosHeader =
+    "%  GPST  latitude(deg) longitude(deg) height(m) Q ns sdn(m) sde(m) sdu(m) sdne(m) sdeu(m) sdun(m) "
+    "age(s) ratio\n";
+constexpr const char* kPosValues = " 40.1 -105.1 1601.4 1 21 0.01 0.01 0.01 0 0 0 0 0\n";
+
+// gnss_rtklib_fuzz: a year far from the GPS era overflowed the 64-bit ns of the date (UB).
+TEST(FuzzFindings, RtklibDateOutsideTheGpsEraIsAnError) {
+  const TempDir dir;
+  for (const char* date : {"1012/07/08", "1980/01/05", "2201/01/01", "2147483647/01/01"}) {
+    const std::string text =
+        std::string(kPosHeader) + date + " 19:34:18.499" + kPosValues + "2025/07/08 19:34:18.749" + kPosValues;
+    EXPECT_ERROR_HAS(readRtklibPos(dir.write("gnss.pos", text)), "gnss.pos:2:", "expected the time as");
+  }
+}
+
+// Same for a GPS week number: week * 604800 s in ns overflowed.
+TEST(FuzzFindings, RtklibWeekBeyond64BitNanosecondsIsAnError) {
+  const TempDir dir;
+  const std::string text = std::string(kPosHeader) + "99999999 1000.0" + kPosValues;
+  EXPECT_ERROR_HAS(readRtklibPos(dir.write("gnss.pos", text)), "gnss.pos:2:", "week seconds-of-week");
+}
+
+// trajectory_nav_fuzz: a week 50000 after the first row's overflowed the row's time.
+TEST(FuzzFindings, NavWeekJumpBeyond64BitNanosecondsIsAnError) {
+  const TempDir dir;
+  const std::string row = " 243258.5 40.1 -105.1 1601.4 0 0 0 0.5 -1.2 170\n";
+  const std::string path = dir.write("ref.nav", "2374" + row + "52374" + row);
+  EXPECT_ERROR_HAS(readI2navNav(path), "ref.nav:2:", "GPS week", "52374");
+}
+
+// A 10-digit time above 9.2e9 s overflowed the exact decimal path of the time parser.
+TEST(FuzzFindings, TimeBeyond64BitNanosecondsIsAnError) {
+  const TempDir dir;
+  const std::string path = dir.write("gnss.txt", "9999999999.5 40.1 -105.1 1601.4 0.01 0.01 0.02\n");
+  EXPECT_ERROR_HAS(readGnssI2nav(path), "gnss.txt:1:");
+}
+
+}  // namespace
+}  // namespace tandem::io
