@@ -110,6 +110,11 @@ Result<std::vector<EstimatorOutput>> runIns(const EstimatorContext& c, const std
     out.trajectory.states.push_back(s);
     if ((out.trajectory.states.size() & 1023u) == 0) progress.update(secondsBetween(first, s.t) / span);
   });
+  for (const NavState& s : out.trajectory.states) {  // the health guard of every estimator
+    if (!s.p_llh.allFinite() || !s.v_eb_n.allFinite() || !s.q_n_b.coeffs().allFinite()) {
+      return Error{"ins: the state became non-finite at t = " + std::to_string(s.t.seconds()) + " s"};
+    }
+  }
   out.run_time_s = secondsSince(t0);
   out.summary = std::to_string(updates) + " IMU updates, no GNSS";
   std::vector<EstimatorOutput> v;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <ostream>
 
 #include "commands/filter_estimators.h"
@@ -38,10 +39,17 @@ Status runIns(const io::RunConfig& config, const RunInputs& inputs, const std::s
   auto writer = io::TrajectoryWriter::open(path, io::TrajectoryWriter::Format::kTandemCsv);
   if (!writer) return writer.error();
   NavState last;
+  std::optional<Timestamp> broken;  // the health guard of every estimator: no non-finite row is written
   const std::size_t updates = ins::runFreeInertial(inputs.imu, initial.value(), [&](const NavState& s) {
+    if (broken) return;
+    if (!s.p_llh.allFinite() || !s.v_eb_n.allFinite() || !s.q_n_b.coeffs().allFinite()) {
+      broken = s.t;
+      return;
+    }
     writer.value().write(s);
     last = s;
   });
+  if (broken) return Error{"the state became non-finite at t = " + std::to_string(broken->seconds()) + " s"};
   if (Status st = writer.value().commit(); !st) return st.error();
   const Eigen::Vector3d rpy = eulerFromQuat(last.q_n_b) * units::kRadToDeg;
   out << "ins: " << updates << " IMU updates over " << secondsBetween(initial.value().t, last.t)
