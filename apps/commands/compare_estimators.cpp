@@ -93,32 +93,11 @@ Result<std::vector<EstimatorOutput>> runGnssOnly(const EstimatorContext& c, cons
   return v;
 }
 
-// Free inertial from the filter's initial state, sensors compensated with the
-// filter's initial sensor estimate (e.g. the gyro bias of the static alignment).
 Result<std::vector<EstimatorOutput>> runIns(const EstimatorContext& c, const std::vector<std::string>&) {
-  const auto t0 = Clock::now();
-  imu::ImuLog compensated;
-  compensated.reserve(c.inputs.imu.size());
-  for (const imu::ImuSample& s : c.inputs.imu) compensated.push_back(ekf::compensate(s, c.setup.state.sensors));
-  EstimatorOutput out;
-  out.trajectory.name = "ins";
-  out.trajectory.states.reserve(compensated.size());
-  Progress progress(c.progress, label(c, "ins"));
-  const Timestamp first = c.setup.state.nav.t;
-  const double span = std::max(secondsBetween(first, compensated.back().t), 1e-9);
-  const std::size_t updates = ins::runFreeInertial(compensated, c.setup.state.nav, [&](const NavState& s) {
-    out.trajectory.states.push_back(s);
-    if ((out.trajectory.states.size() & 1023u) == 0) progress.update(secondsBetween(first, s.t) / span);
-  });
-  for (const NavState& s : out.trajectory.states) {  // the health guard of every estimator
-    if (!s.p_llh.allFinite() || !s.v_eb_n.allFinite() || !s.q_n_b.coeffs().allFinite()) {
-      return Error{"ins: the state became non-finite at t = " + std::to_string(s.t.seconds()) + " s"};
-    }
-  }
-  out.run_time_s = secondsSince(t0);
-  out.summary = std::to_string(updates) + " IMU updates, no GNSS";
+  auto out = runFreeInertial(c.setup, c.inputs, c.progress, label(c, "ins"));
+  if (!out) return out.error();
   std::vector<EstimatorOutput> v;
-  v.push_back(std::move(out));
+  v.push_back(std::move(out).value());
   return v;
 }
 
@@ -159,6 +138,34 @@ Result<std::vector<EstimatorOutput>> runFilterFamily(const EstimatorContext& c, 
 }
 
 }  // namespace
+
+// Free inertial from the filter's initial state, sensors compensated with the
+// filter's initial sensor estimate (e.g. the gyro bias of the static alignment).
+Result<EstimatorOutput> runFreeInertial(const FilterSetup& setup, const RunInputs& inputs, std::ostream* progress_out,
+                                        const std::string& progress_label) {
+  const auto t0 = Clock::now();
+  imu::ImuLog compensated;
+  compensated.reserve(inputs.imu.size());
+  for (const imu::ImuSample& s : inputs.imu) compensated.push_back(ekf::compensate(s, setup.state.sensors));
+  EstimatorOutput out;
+  out.trajectory.name = "ins";
+  out.trajectory.states.reserve(compensated.size());
+  Progress progress(progress_out, progress_label);
+  const Timestamp first = setup.state.nav.t;
+  const double span = std::max(secondsBetween(first, compensated.back().t), 1e-9);
+  const std::size_t updates = ins::runFreeInertial(compensated, setup.state.nav, [&](const NavState& s) {
+    out.trajectory.states.push_back(s);
+    if ((out.trajectory.states.size() & 1023u) == 0) progress.update(secondsBetween(first, s.t) / span);
+  });
+  for (const NavState& s : out.trajectory.states) {  // the health guard of every estimator
+    if (!s.p_llh.allFinite() || !s.v_eb_n.allFinite() || !s.q_n_b.coeffs().allFinite()) {
+      return Error{"ins: the state became non-finite at t = " + std::to_string(s.t.seconds()) + " s"};
+    }
+  }
+  out.run_time_s = secondsSince(t0);
+  out.summary = std::to_string(updates) + " IMU updates, no GNSS";
+  return out;
+}
 
 const std::vector<EstimatorFamily>& estimatorFamilies() {
   static const std::vector<EstimatorFamily> families = {

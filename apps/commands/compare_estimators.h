@@ -65,6 +65,11 @@ Result<std::vector<std::string>> resolveEstimators(const std::vector<std::string
 // (name, reason) of every registered estimator that cannot run in this build.
 std::vector<std::pair<std::string, std::string>> unavailableEstimators();
 
+// The `ins` estimator (one for run, compare and outage): free inertial from setup.state, the IMU compensated
+// with its sensor errors. Progress lines to progress_out (may be null) under progress_label.
+Result<EstimatorOutput> runFreeInertial(const FilterSetup& setup, const RunInputs& inputs, std::ostream* progress_out,
+                                        const std::string& progress_label);
+
 // Runs the families that provide `names`; outputs in the order of `names`.
 Result<std::vector<EstimatorOutput>> runEstimators(const EstimatorContext& context,
                                                    const std::vector<std::string>& names);

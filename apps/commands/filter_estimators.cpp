@@ -148,6 +148,20 @@ Status smoothedHealth(const std::vector<ekf::SmoothedEpoch>& smoothed) {
 
 }  // namespace
 
+Result<FilterSetup> insSetup(const io::RunConfig& config, const RunInputs& inputs) {
+  if (config.gnss) return filterSetup(config, inputs);
+  auto nav = initialState(config, inputs);
+  if (!nav) return nav.error();
+  FilterSetup setup;
+  setup.state.nav = nav.value();
+  setup.state.sensors.gyro_bias = config.initial.gyro_bias;
+  setup.state.sensors.accel_bias = config.initial.accel_bias;
+  setup.state.sensors.gyro_scale = config.initial.gyro_scale;
+  setup.state.sensors.accel_scale = config.initial.accel_scale;
+  setup.how = "initial state from the config";
+  return setup;
+}
+
 Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& inputs) {
   if (!config.gnss) return fileError(config.source_path, 0, "ekf/rts need a gnss section");
   auto ekf_config = io::loadEkfConfig(config);

@@ -25,6 +25,9 @@ struct FilterSetup {
   std::string how;  // how the initial state was obtained
 };
 Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& inputs);
+// The start of the free-inertial `ins`: the filter's (aligned, sensors compensated) with a gnss section,
+// else the config's initial state (attitude required).
+Result<FilterSetup> insSetup(const io::RunConfig& config, const RunInputs& inputs);
 
 struct FilterOutputs {
   std::string ekf_path;  // "" = not wanted

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <optional>
 #include <ostream>
 
+#include "commands/compare_estimators.h"
 #include "commands/filter_estimators.h"
 #include "commands/inputs.h"
 #include "commands/output_paths.h"
@@ -13,7 +13,6 @@
 #include "tandem/core/rotation.h"
 #include "tandem/core/units.h"
 #include "tandem/eval/outages.h"
-#include "tandem/ins/free_inertial.h"
 #include "tandem/io/config.h"
 #include "tandem/io/estimator_config.h"
 #include "tandem/io/smoother_config.h"
@@ -32,30 +31,22 @@ void printReport(const std::string& what, const io::ReadReport& r, std::ostream&
   if (r.notes.size() > shown) out << "  (" << r.notes.size() - shown << " more notes)\n";
 }
 
-Status runIns(const io::RunConfig& config, const RunInputs& inputs, const std::string& path,
-              std::ostream& out) {
-  auto initial = initialState(config, inputs);
-  if (!initial) return initial.error();
+// The same `ins` as compare's (runFreeInertial from insSetup), written as CSV.
+Status runIns(const io::RunConfig& config, const RunInputs& inputs, const std::string& path, std::ostream& out) {
+  auto setup = insSetup(config, inputs);
+  if (!setup) return setup.error();
+  auto ins = runFreeInertial(setup.value(), inputs, nullptr, "");
+  if (!ins) return ins.error();
+  const std::vector<NavState>& states = ins.value().trajectory.states;
   auto writer = io::TrajectoryWriter::open(path, io::TrajectoryWriter::Format::kTandemCsv);
   if (!writer) return writer.error();
-  NavState last;
-  std::optional<Timestamp> broken;  // the health guard of every estimator: no non-finite row is written
-  const std::size_t updates = ins::runFreeInertial(inputs.imu, initial.value(), [&](const NavState& s) {
-    if (broken) return;
-    if (!s.p_llh.allFinite() || !s.v_eb_n.allFinite() || !s.q_n_b.coeffs().allFinite()) {
-      broken = s.t;
-      return;
-    }
-    writer.value().write(s);
-    last = s;
-  });
-  if (broken) return Error{"the state became non-finite at t = " + std::to_string(broken->seconds()) + " s"};
+  for (const NavState& s : states) writer.value().write(s);
   if (Status st = writer.value().commit(); !st) return st.error();
+  const NavState last = states.empty() ? setup.value().state.nav : states.back();
   const Eigen::Vector3d rpy = eulerFromQuat(last.q_n_b) * units::kRadToDeg;
-  out << "ins: " << updates << " IMU updates over " << secondsBetween(initial.value().t, last.t)
-      << " s; final lat " << last.p_llh.x() * units::kRadToDeg << " deg, lon "
-      << last.p_llh.y() * units::kRadToDeg << " deg, h " << last.p_llh.z() << " m, yaw " << rpy.z()
-      << " deg\n";
+  out << "ins: " << ins.value().summary << " over " << secondsBetween(setup.value().state.nav.t, last.t)
+      << " s from " << setup.value().how << "; final lat " << last.p_llh.x() * units::kRadToDeg << " deg, lon "
+      << last.p_llh.y() * units::kRadToDeg << " deg, h " << last.p_llh.z() << " m, yaw " << rpy.z() << " deg\n";
   return Ok{};
 }
 

@@ -8,9 +8,11 @@
 #include <sstream>
 #include <vector>
 
+#include "commands/compare_command.h"
 #include "commands/eval_command.h"
 #include "commands/run_command.h"
 #include "commands/sim_command.h"
+#include "tandem/core/units.h"
 #include "tandem/io/trajectory_io.h"
 
 #include "../io/io_test_support.h"
@@ -193,6 +195,49 @@ TEST(Cli, RefusesToOverwriteAnInput) {
   EXPECT_EQ(runCommand(run, out, err), 1);
   EXPECT_NE(err.str().find("refusing to overwrite an input"), std::string::npos) << err.str();
   EXPECT_EQ(readAll(data / "ekf.csv"), before);
+}
+
+// One `ins` (issue 15): `tandem run -e ins` on the bundled real drive (align: motion, no initial attitude)
+// runs, and is compare's ins track epoch by epoch (they differed: run used the config attitude and the raw IMU).
+TEST(Cli, RunInsIsComparesInsTrack) {
+  const TempDir tmp;
+  const std::string config = io::testing::dataPath("data/drive_0708/config.yaml");
+  std::ostringstream out, err;
+  RunOptions run;
+  run.config_path = config;
+  run.estimators = {"ins"};
+  run.out_dir = (tmp.path() / "run").string();
+  ASSERT_EQ(runCommand(run, out, err), 0) << err.str();
+  CompareOptions c;
+  c.config_path = config;
+  c.estimators = {"gnss", "ins"};
+  c.out_dir = (tmp.path() / "compare").string();
+  c.quiet = true;
+  c.plots = false;
+  c.series_rate_hz = 0.0;  // every epoch
+  ASSERT_EQ(compareCommand(c, out, err), 0) << err.str();
+  const auto ran = io::readTandemCsv((tmp.path() / "run" / "ins.csv").string());
+  ASSERT_TRUE(ran.ok()) << ran.error().message;
+  std::ifstream series(tmp.path() / "compare" / "series" / "ins.csv");
+  std::string line;
+  std::getline(series, line);  // header
+  std::size_t k = 0, compared = 0;
+  while (std::getline(series, line)) {
+    std::vector<double> v;
+    std::stringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
+    const Timestamp t = Timestamp::fromSeconds(v[0]);
+    while (k < ran.value().rows.size() && ran.value().rows[k].state.t < t) ++k;
+    ASSERT_LT(k, ran.value().rows.size());
+    const NavState& s = ran.value().rows[k].state;
+    ASSERT_EQ(s.t, t);
+    EXPECT_NEAR(s.p_llh.x() * units::kRadToDeg, v[1], 1e-9);
+    EXPECT_NEAR(s.p_llh.y() * units::kRadToDeg, v[2], 1e-9);
+    EXPECT_NEAR(s.p_llh.z(), v[3], 1e-4);
+    ++compared;
+  }
+  EXPECT_EQ(compared, ran.value().rows.size());
+  EXPECT_GT(compared, 50000u);
 }
 
 }  // namespace
