@@ -203,7 +203,16 @@ std::string filterSummaryText(const ekf::FilterRunSummary& summary, bool nhc) {
     out << "; non-holonomic updates " << summary.stats.nhc_updates << " used, " << summary.stats.nhc_rejected
         << " rejected";
   }
-  if (summary.stats.health_repairs > 0) out << ", covariance repaired " << summary.stats.health_repairs << " times";
+  const ekf::EkfStats& st = summary.stats;
+  if (st.zupt_updates + st.zupt_rejected > 0) {
+    out << "; ZUPT/ZARU " << st.zupt_updates << " used, " << st.zupt_rejected << " not applied";
+  }
+  // Numerical health, each as what it is (never folded into one "repair" count).
+  if (st.health_repairs > 0) out << "; a non-positive variance reset after " << st.health_repairs << " updates";
+  if (st.singular_innovations > 0) {
+    out << "; " << st.singular_innovations << " updates skipped (innovation covariance not positive definite)";
+  }
+  if (st.non_finite > 0) out << "; " << st.non_finite << " non-finite innovations refused";
   return out.str();
 }
 

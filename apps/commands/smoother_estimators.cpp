@@ -75,8 +75,10 @@ std::string windowSummary(const smoother::WindowStats& st, const smoother::Smoot
     << " rejected by the innovation gate (" << st.gate_reopened << " re-opened), "
     << c.position_dropped + c.velocity_dropped << " dropped and "
     << c.position_reweighted + c.velocity_reweighted << " re-weighted by the chi-square test; "
-    << st.reintegrated << " re-integrations; " << st.marginalized << " nodes marginalized ("
-    << st.wall_s << " s)";
+    << st.reintegrated << " re-integrations; " << st.marginalized << " nodes marginalized";
+  if (st.not_converged > 0) s << "; " << st.not_converged << " solves stopped at the iteration limit";
+  if (st.covariance_failures > 0) s << "; " << st.covariance_failures << " covariances not positive definite";
+  s << " (" << st.wall_s << " s)";
   return s.str();
 }
 

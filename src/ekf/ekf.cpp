@@ -109,7 +109,11 @@ UpdateResult Ekf::updateStatic() {
   const double zaru_std = options_.zaru_std > 0.0 ? options_.zaru_std : options_.noise.arw.maxCoeff() / std::sqrt(window);
   const UpdateResult zv = applyMeasurement(zeroVelocityMeasurement(nominal_.nav, options_.zupt_std), false);
   const UpdateResult zr = applyMeasurement(zeroRateMeasurement(nominal_.nav, detector_.meanRate(), zaru_std), false);
-  if (zv.accepted && zr.accepted) ++stats_.zupt_updates;
+  if (zv.accepted && zr.accepted) {
+    ++stats_.zupt_updates;
+  } else {
+    ++stats_.zupt_rejected;  // the zero-rate result counts too (it was dropped)
+  }
   return zv;
 }
 
@@ -121,8 +125,8 @@ UpdateResult Ekf::applyMeasurement(const Measurement& m, bool gnss_gate) {
   const Eigen::Matrix<double, kStateDim, Eigen::Dynamic, 0, kStateDim, kMaxMeasDim> PHt = P_ * m.H.transpose();
   const MeasCovariance S = m.H * PHt + m.R;
   const Eigen::LLT<MeasCovariance> llt(S);
-  if (llt.info() != Eigen::Success) {
-    ++stats_.health_repairs;
+  if (llt.info() != Eigen::Success) {  // its own flag: nothing was repaired, the update is skipped
+    ++stats_.singular_innovations;
     return result;
   }
   result.nis = y.dot(llt.solve(y));

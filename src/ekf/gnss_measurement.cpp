@@ -5,16 +5,6 @@
 
 namespace tandem::ekf {
 
-Eigen::Vector3d antennaPosition(const NavState& nav, const Eigen::Vector3d& p_b_a_b) {
-  return geodesy::llhPlusNed(nav.p_llh, nav.q_n_b * p_b_a_b);
-}
-
-Eigen::Vector3d antennaVelocity(const NavState& nav, const Eigen::Vector3d& w_ib_b,
-                                const Eigen::Vector3d& p_b_a_b) {
-  const Eigen::Vector3d lever_n = nav.q_n_b * p_b_a_b;
-  return nav.v_eb_n + nav.q_n_b * w_ib_b.cross(p_b_a_b) - geodesy::earthRateNed(nav.p_llh.x()).cross(lever_n);
-}
-
 Measurement gnssMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b,
                             const Eigen::Vector3d& p_b_a_b, const GnssEpoch& epoch, bool use_velocity,
                             double std_scale, const Eigen::Vector3d& w_var) {

@@ -113,16 +113,6 @@ NavRows navRows(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b) {
 
 }  // namespace
 
-StateMatrix continuousF(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b, double corr_time) {
-  const NavRows rows = navRows(nav, w_ib_b, f_ib_b);
-  StateMatrix F = StateMatrix::Zero();
-  F.topLeftCorner<kNavDim, kNavDim>() = rows.nn;
-  F.topRightCorner<kNavDim, kSensorDim>() = rows.ns;
-  // Gauss-Markov sensor errors.
-  F.bottomRightCorner<kSensorDim, kSensorDim>().diagonal().setConstant(-1.0 / corr_time);
-  return F;
-}
-
 Transition discreteTransition(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b, double dt,
                               const imu::ImuNoise& noise) {
   const NavRows F = navRows(nav, w_ib_b, f_ib_b);

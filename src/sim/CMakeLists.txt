@@ -1,5 +1,4 @@
-file(GLOB TANDEM_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT TANDEM_SIM_SOURCES)
-  return()
-endif()
-tandem_module(sim SOURCES ${TANDEM_SIM_SOURCES} DEPS tandem::geodesy tandem::imu)
+tandem_module(sim SOURCES
+  calibration_logs.cpp gnss_sim.cpp imu_errors.cpp random.cpp scenario_validation.cpp simulator.cpp
+  trajectory.cpp truth_integrator.cpp
+  DEPS tandem::geodesy tandem::imu)

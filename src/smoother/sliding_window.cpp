@@ -114,6 +114,7 @@ class Window {
       iterations += static_cast<int>(s.iterations.size());
       ++stats_.solves;
       if (s.termination_type == ceres::FAILURE && stats_.failure.empty()) stats_.failure = s.message;
+      stats_.not_converged += s.termination_type == ceres::NO_CONVERGENCE ? 1 : 0;
     };
     solve();
     if (!stats_.failure.empty()) return;
@@ -134,6 +135,7 @@ class Window {
     info_ = graph_.linearize();
     info_valid_ = true;
     newest_ = estimateOf(graph_.node(graph_.size() - 1), lastNodeCovariance(info_, &ok));
+    stats_.covariance_failures += ok ? 0 : 1;
     stats_.covariance_s += cpuNow() - t1;
   }
 
@@ -155,6 +157,7 @@ class Window {
     if (!info_valid_) info_ = graph_.linearize();
     info_valid_ = false;
     const NodeEstimate e = estimateOf(graph_.node(0), firstNodeCovariance(info_, &ok));
+    stats_.covariance_failures += ok ? 0 : 1;
     const double t1 = cpuNow();
     stats_.covariance_s += t1 - t0;
     emitLagged(e, nullptr, first_index_);
@@ -175,6 +178,7 @@ class Window {
   void flush() {
     bool ok = true;
     const std::vector<factors::NodeMatrix> cov = chainCovariances(graph_.linearize(), &ok);
+    stats_.covariance_failures += ok ? 0 : 1;
     std::vector<NodeEstimate> est;
     for (std::size_t k = 0; k < graph_.size(); ++k)
       est.push_back(estimateOf(graph_.node(k), cov[k]));

@@ -10,13 +10,8 @@ tandem_test(calib_slow_tests
   DEPS tandem::calib tandem::sim tandem::io
   LABELS slow)
 
-# The `tandem calib` wiring, compiled from apps/commands (the command sources
-# are also part of tandem_apps_lib).
-tandem_test(calib_command_tests
-  SOURCES calib_command_test.cpp ${CMAKE_SOURCE_DIR}/apps/commands/calib_command.cpp
-          ${CMAKE_SOURCE_DIR}/apps/commands/output_paths.cpp
-  DEPS tandem::calib tandem::sim tandem::io)
-target_include_directories(calib_command_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps)
+# The `tandem calib` wiring (apps/commands/calib_command.cpp, part of tandem_apps_lib).
+tandem_test(calib_command_tests SOURCES calib_command_test.cpp DEPS tandem_apps_lib tandem::calib tandem::sim tandem::io)
 
 # `tandem sim` -> `tandem calib` through the executable (the command lines as printed).
 tandem_test(calib_sim_tests SOURCES sim_calib_test.cpp DEPS yaml-cpp)

@@ -1,4 +1,5 @@
-file(GLOB TANDEM_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-if(TANDEM_IO_TESTS)
-  tandem_test(io_tests SOURCES ${TANDEM_IO_TESTS} DEPS tandem::io)
-endif()
+tandem_test(io_tests SOURCES
+  calib_scenario_config_test.cpp config_test.cpp estimator_config_test.cpp fuzz_findings_test.cpp
+  gnss_reader_test.cpp hostile_input_test.cpp imu_reader_test.cpp scenario_config_test.cpp
+  text_reader_test.cpp trajectory_io_test.cpp
+  DEPS tandem::io)

@@ -1,4 +1,4 @@
-file(GLOB TANDEM_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-if(TANDEM_SIM_TESTS)
-  tandem_test(sim_tests SOURCES ${TANDEM_SIM_TESTS} DEPS tandem::sim tandem::ins)
-endif()
+tandem_test(sim_tests SOURCES
+  free_inertial_truth_test.cpp gnss_sim_test.cpp imu_errors_test.cpp increments_test.cpp trajectory_test.cpp
+  validation_test.cpp
+  DEPS tandem::sim tandem::ins)

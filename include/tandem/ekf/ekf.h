@@ -73,11 +73,13 @@ struct EkfStats {
   std::size_t updates = 0;
   std::size_t rejected = 0;
   std::size_t reopened = 0;
-  std::size_t health_repairs = 0;  // covariance made symmetric positive definite again
+  std::size_t health_repairs = 0;  // updates after which a non-positive variance of P was reset to 1e-18
+  std::size_t singular_innovations = 0;  // updates skipped: H P H^T + R not positive definite
   std::size_t non_finite = 0;      // updates refused because their innovation was not finite
   std::size_t nhc_updates = 0;
   std::size_t nhc_rejected = 0;
   std::size_t zupt_updates = 0;   // zero-velocity + zero-rate pairs applied
+  std::size_t zupt_rejected = 0;  // static epochs where the zero-velocity or the zero-rate update was not applied
 };
 
 class Ekf {
@@ -101,7 +103,6 @@ class Ekf {
   const FilterState& nominal() const { return nominal_; }
   const StateVector& errorEstimate() const { return dx_; }
   const StateMatrix& covariance() const { return P_; }
-  const Transition& lastTransition() const { return transition_; }
   const EkfStats& stats() const { return stats_; }
   // Numerical health: the nominal state, the error estimate and the covariance
   // diagonal are all finite (checked by runFilter after every step and update).

@@ -28,11 +28,6 @@ struct Measurement {
   MeasCovariance R;
 };
 
-// Predicted antenna position and velocity for a nominal state.
-Eigen::Vector3d antennaPosition(const NavState& nav, const Eigen::Vector3d& p_b_a_b);
-Eigen::Vector3d antennaVelocity(const NavState& nav, const Eigen::Vector3d& w_ib_b,
-                                const Eigen::Vector3d& p_b_a_b);
-
 // Position rows (always) and velocity rows (when use_velocity and the epoch has
 // them). std_scale multiplies the epoch's std (RTKLIB quality inflation).
 // w_ib_b is a body rate averaged over a short window; its white-noise variance

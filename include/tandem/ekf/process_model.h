@@ -35,11 +35,6 @@ struct Transition {
   StateMatrix denseQ() const;
 };
 
-// Continuous-time F at a nominal state, with the compensated body rate w_ib_b
-// [rad/s] and specific force f_ib_b [m/s^2] of the interval.
-StateMatrix continuousF(const NavState& nav, const Eigen::Vector3d& w_ib_b,
-                        const Eigen::Vector3d& f_ib_b, double corr_time);
-
 // Phi and Q over an interval of length dt.
 Transition discreteTransition(const NavState& nav, const Eigen::Vector3d& w_ib_b,
                               const Eigen::Vector3d& f_ib_b, double dt, const imu::ImuNoise& noise);

@@ -152,7 +152,6 @@ class ChainGraph {
   void createGnssFactors(ChainNode& n, const NodeSpec& spec);
   void activate(GnssFactorState& g, double* nav, double* sensors);
   void deactivate(GnssFactorState& g);
-  ceres::LossFunction* baseLoss() const { return loss_.get(); }
   ceres::LossFunction* lossOf(const GnssFactorState& g) const {
     return g.reweighted ? g.scaled_loss.get() : (g.loss ? g.loss.get() : loss_.get());
   }

@@ -51,6 +51,8 @@ struct WindowStats {
   std::vector<double> node_solve_s;  // per node: solver CPU time of all its solves
   std::vector<int> node_iterations;  // per node: iterations of all its solves
   std::string failure;  // non-empty: a solve failed (non-finite state or cost); the run stopped there
+  std::size_t covariance_failures = 0;  // marginal covariances that were not positive definite (repaired)
+  std::size_t not_converged = 0;        // solves that stopped at the iteration limit
 };
 
 WindowStats runWindow(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
