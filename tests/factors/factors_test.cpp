@@ -2,6 +2,7 @@
 // Jacobians through the manifolds' Plus), and the factors' residuals at the truth.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "../preint/preint_support.h"
 #include "factor_test_support.h"
 #include "tandem/core/perturbation.h"
+#include "tandem/ekf/error_state.h"
 #include "tandem/ekf/gnss_measurement.h"
 #include "tandem/factors/gnss_factors.h"
 #include "tandem/factors/imu_factor.h"
@@ -167,6 +169,84 @@ TEST(GnssFactors, GradientChecker) {
                                Eigen::Vector3d(0.02, -0.05, 1.3), Eigen::Vector3d::Constant(1e-6),
                                lever, x.q_n_b);
   checkGradients(vel, {&kNav, nullptr}, {n.nav, n.s.data()}, 1e-6, "GnssVelocityFactor");
+}
+
+// The factor residual's derivative along the tangent (through the manifold's Plus, the filter's (+)), by
+// central differences: what the filter's H says for its error state.
+template <typename Factor>
+Eigen::Matrix<double, 3, kNavTangent> tangentJacobian(const Factor& f, const double* nav, const double* sensors) {
+  Eigen::Matrix<double, 3, kNavTangent> J;
+  for (int k = 0; k < kNavTangent; ++k) {
+    NavTangent d = NavTangent::Zero();
+    // Steps large enough for latitude/longitude in radians to resolve the change (1 mm ~ 1.6e-10 rad).
+    const double h = k < kDv ? 1e-3 : 1e-4;
+    double plus[kNavAmbient], minus[kNavAmbient];
+    d[k] = h;
+    kNav.Plus(nav, d.data(), plus);
+    d[k] = -h;
+    kNav.Plus(nav, d.data(), minus);
+    Eigen::Vector3d ep, em;
+    const double* pp[2] = {plus, sensors};
+    const double* pm[2] = {minus, sensors};
+    f.Evaluate(pp, ep.data(), nullptr);
+    f.Evaluate(pm, em.data(), nullptr);
+    J.col(k) = (ep - em) / (2.0 * h);
+  }
+  return J;
+}
+
+// Filter and smoother share the GNSS measurement (issue 15): each factor is the filter's measurement whitened
+// by the same R — residual e = R^-1/2 (h(x) - z) = -R^-1/2 y, Jacobian R^-1/2 H on the same tangent.
+TEST(GnssFactors, AreTheFiltersMeasurementWhitened) {
+  const sim::SimOutput& sim = agileDrive();
+  const Eigen::Vector3d lever(1.72, 0.30, -1.49);
+  const NavState x = perturbed(sim.truth[1800], 0.7);
+  const preint::SensorVector s = someSensors();
+  Node n = nodeFrom(x, s);
+  GnssEpoch epoch;
+  epoch.p_llh = geodesy::llhPlusNed(sim.truth[1800].p_llh, Eigen::Vector3d(0.5, 0.2, -0.1));
+  epoch.pos_std_n = Eigen::Vector3d(0.02, 0.03, 0.05);
+  epoch.has_velocity = true;
+  epoch.v_n = Eigen::Vector3d(10.0, 15.0, -0.3);
+  epoch.vel_std_n = Eigen::Vector3d(0.01, 0.015, 0.02);
+  const Eigen::Vector3d w_raw(0.02, -0.05, 1.3), w_var = Eigen::Vector3d::Constant(1e-6);
+  const Eigen::Vector3d w = preint::compensateRate(w_raw, s).w;
+  const ekf::Measurement m = ekf::gnssMeasurement(x, w, lever, epoch, true, 1.0, w_var);
+
+  const GnssPositionFactor pos(epoch.p_llh, epoch.pos_std_n, lever);
+  const GnssVelocityFactor vel(epoch.v_n, epoch.vel_std_n, w_raw, w_var, lever, x.q_n_b);
+  const double* p[2] = {n.nav, n.s.data()};
+  Eigen::Vector3d e_pos, e_vel;
+  pos.Evaluate(p, e_pos.data(), nullptr);
+  vel.Evaluate(p, e_vel.data(), nullptr);
+  const Eigen::Matrix3d W_pos = epoch.pos_std_n.cwiseInverse().asDiagonal();
+  // The position innovations differ only by where the NED metres are taken (antenna vs fix: ~1e-7 relative).
+  EXPECT_LT((e_pos + W_pos * m.z.head<3>()).norm(), 1e-6 * e_pos.norm());
+  EXPECT_LT((tangentJacobian(pos, n.nav, n.s.data()) - W_pos * m.H.block<3, 9>(0, 0)).norm(),
+            1e-5 * (W_pos * m.H.block<3, 9>(0, 0)).norm());
+
+  // Velocity: the same R (std and the lever-arm rate noise), the same residual and nav Jacobian.
+  Eigen::Matrix<double, 3, 12, Eigen::RowMajor> J_s_row;
+  double* jac[2] = {nullptr, J_s_row.data()};
+  Eigen::Vector3d unused;
+  vel.Evaluate(p, unused.data(), jac);
+  const Eigen::Matrix3d R_v = m.R.block<3, 3>(3, 3);
+  const Eigen::LLT<Eigen::Matrix3d> chol(R_v);
+  const Eigen::Matrix3d W_vel = chol.matrixL().solve(Eigen::Matrix3d::Identity());  // any square root of R^-1
+  const Eigen::Vector3d y_white = W_vel * m.z.tail<3>();
+  EXPECT_NEAR(e_vel.norm(), y_white.norm(), 1e-9 * (1.0 + e_vel.norm())) << "same whitened innovation";
+  const Eigen::Matrix<double, 3, 9> J_nav = tangentJacobian(vel, n.nav, n.s.data());
+  // e^T e = y^T R^-1 y and (J^T J) = H^T R^-1 H for any square root: compare the information.
+  const Eigen::Matrix<double, 9, 9> info_factor = J_nav.transpose() * J_nav;
+  const Eigen::Matrix<double, 3, 9> H_nav = m.H.block<3, 9>(3, 0);
+  const Eigen::Matrix<double, 9, 9> info_filter = H_nav.transpose() * R_v.inverse() * H_nav;
+  EXPECT_LT((info_factor - info_filter).norm(), 1e-5 * info_filter.norm());
+  // Sensor columns (gyro bias, gyro scale): the factor carries the exact 1/(1+s_g) of the compensation,
+  // the filter's error state linearizes it at its nominal: equal to O(s_g) (here 5e-4 relative).
+  const Eigen::Matrix<double, 3, 12> H_s = m.H.block<3, 12>(3, ekf::kBg);
+  const Eigen::Matrix<double, 12, 12> si_factor = Eigen::Matrix<double, 3, 12>(J_s_row).transpose() * J_s_row;
+  const Eigen::Matrix<double, 12, 12> si_filter = H_s.transpose() * R_v.inverse() * H_s;
+  EXPECT_LT((si_factor - si_filter).norm(), 2e-3 * si_filter.norm());
 }
 
 // A constraint point 1.5 m ahead of, 0.2 m right of and 0.8 m below the IMU; a rate and its noise.
