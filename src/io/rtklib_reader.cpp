@@ -230,8 +230,10 @@ class PosRowParser {
         }
       }
     }
-    if (v[kQ] != std::floor(v[kQ]) || v[kQ] < 0 || v[kNs] != std::floor(v[kNs]) || v[kNs] < 0) {
-      return reader_.error("expected integer Q and ns, found " + detail::quoted(fields[layout_.field[kQ]]) +
+    // Bounded before the int conversion (out of range is UB); RTKLIB writes Q 1-6 and ns < 100.
+    if (v[kQ] != std::floor(v[kQ]) || v[kQ] < 0 || v[kQ] > 999 || v[kNs] != std::floor(v[kNs]) || v[kNs] < 0 ||
+        v[kNs] > 999) {
+      return reader_.error("expected integer Q and ns in 0-999, found " + detail::quoted(fields[layout_.field[kQ]]) +
                            " and " + detail::quoted(fields[layout_.field[kNs]]));
     }
     epoch.p_llh = Eigen::Vector3d(v[kLat] * units::kDegToRad, v[kLon] * units::kDegToRad, v[kHeight]);

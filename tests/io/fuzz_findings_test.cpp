@@ -42,6 +42,16 @@ TEST(FuzzFindings, RtklibWeekBeyond64BitNanosecondsIsAnError) {
   EXPECT_ERROR_HAS(readRtklibPos(dir.write("gnss.pos", text)), "gnss.pos:2:", "week seconds-of-week");
 }
 
+// gnss_rtklib_fuzz: ns = 2150000000 was converted to int (out of range: UB).
+TEST(FuzzFindings, RtklibQAndNsBeyondIntAreAnError) {
+  const TempDir dir;
+  for (const char* q_ns : {"1 2150000000", "1e10 21", "1 1000"}) {
+    const std::string text = std::string(kPosHeader) + "2025/07/08 19:34:18.499 40.1 -105.1 1601.4 " + q_ns +
+                             " 0.01 0.01 0.01 0 0 0 0 0\n";
+    EXPECT_ERROR_HAS(readRtklibPos(dir.write("gnss.pos", text)), "gnss.pos:2:", "expected integer Q and ns");
+  }
+}
+
 // trajectory_nav_fuzz: a week 50000 after the first row's overflowed the row's time.
 TEST(FuzzFindings, NavWeekJumpBeyond64BitNanosecondsIsAnError) {
   const TempDir dir;
@@ -56,6 +66,7 @@ TEST(FuzzFindings, TimeBeyond64BitNanosecondsIsAnError) {
   const std::string path = dir.write("gnss.txt", "9999999999.5 40.1 -105.1 1601.4 0.01 0.01 0.02\n");
   EXPECT_ERROR_HAS(readGnssI2nav(path), "gnss.txt:1:");
 }
+
 
 }  // namespace
 }  // namespace tandem::io
