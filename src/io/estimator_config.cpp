@@ -1,5 +1,7 @@
 #include "tandem/io/estimator_config.h"
 
+#include <cmath>
+
 #include <yaml-cpp/yaml.h>
 
 #include "tandem/core/units.h"
@@ -58,8 +60,8 @@ Result<EkfConfig> loadEkfConfig(const RunConfig& config) {
     f.fail(ekf["gate_probability"], "ekf.gate_probability must be below 1 (0 disables the gate)");
     return f.error();
   }
-  if (reopen != static_cast<int>(reopen)) {
-    f.fail(ekf["gate_reopen_after"], "ekf.gate_reopen_after must be a whole number of epochs");
+  if (!(std::fabs(reopen) <= 1e9) || reopen != std::floor(reopen)) {  // bounded before the int cast
+    f.fail(ekf["gate_reopen_after"], "ekf.gate_reopen_after must be a whole number of epochs (at most 1e9)");
     return f.error();
   }
   out.gate_reopen_after = static_cast<int>(reopen);

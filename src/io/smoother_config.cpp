@@ -1,5 +1,7 @@
 #include "tandem/io/smoother_config.h"
 
+#include <cmath>
+
 #include <yaml-cpp/yaml.h>
 
 #include "yaml_fields.h"
@@ -13,9 +15,9 @@ bool wholeNumber(detail::YamlFields& f, const YAML::Node& section, const char* k
   double value = out;
   if (!f.number(section, "smoother", key, 1.0, detail::Sign::kAny, detail::Need::kOptional, value))
     return f.ok();
-  if (value != static_cast<int>(value) || value < minimum) {
+  if (!(std::fabs(value) <= 1e9) || value != std::floor(value) || value < minimum) {  // before the int cast
     f.fail(section[key], std::string("smoother.") + key + " must be a whole number >= " +
-                             std::to_string(static_cast<int>(minimum)));
+                             std::to_string(static_cast<int>(minimum)) + " (at most 1e9)");
     return false;
   }
   out = static_cast<int>(value);

@@ -4,7 +4,9 @@
 
 #include "io_test_support.h"
 #include "tandem/io/calib_io.h"
+#include "tandem/io/estimator_config.h"
 #include "tandem/io/gnss_reader.h"
+#include "tandem/io/smoother_config.h"
 #include "tandem/io/trajectory_io.h"
 
 namespace tandem::io {
@@ -67,6 +69,20 @@ TEST(FuzzFindings, TimeBeyond64BitNanosecondsIsAnError) {
   EXPECT_ERROR_HAS(readGnssI2nav(path), "gnss.txt:1:");
 }
 
+// A whole-number key beyond int was converted to int before its range check (UB): the ekf
+// and smoother sections of a run config.
+TEST(FuzzFindings, WholeNumberKeysBeyondIntAreAnError) {
+  const TempDir dir;
+  for (const char* value : {"1e20", "-1e20", "3e9"}) {
+    const std::string path = dir.write("run.yaml", std::string("imu: {file: imu.txt, rate_hz: 100}\n") +
+                                                       "ekf: {gate_reopen_after: " + value + "}\n" +
+                                                       "smoother: {max_iterations: " + value + "}\n");
+    const Result<RunConfig> run = loadRunConfig(path);
+    ASSERT_TRUE(run.ok()) << run.error().message;
+    EXPECT_ERROR_HAS(loadEkfConfig(run.value()), "run.yaml:2:", "gate_reopen_after");
+    EXPECT_ERROR_HAS(loadSmootherConfig(run.value()), "run.yaml:3:", "max_iterations", "whole number");
+  }
+}
 
 }  // namespace
 }  // namespace tandem::io
