@@ -15,7 +15,7 @@ Result<Eigen::Vector3d> driftVector(const YAML::Node& drift, const std::string& 
                                     const char* key, double si_per_unit) {
   const YAML::Node node = drift[key];
   const auto line = [&](const YAML::Node& n) { return n.Mark().is_null() ? 0 : n.Mark().line + 1; };
-  if (!node.IsSequence() || node.size() != 3) {
+  if (!node.IsDefined() || !node.IsSequence() || node.size() != 3) {  // a missing key: IsSequence() throws
     return fileError(path, line(node.IsDefined() ? node : drift),
                      std::string("drift.") + key + ": expected a sequence of 3 numbers");
   }

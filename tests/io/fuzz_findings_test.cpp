@@ -22,6 +22,17 @@ TEST(FuzzFindings, AllanReportThatIsNotAMapIsAnError) {
   }
 }
 
+// calib_report_fuzz: a drift block without one of the four keys threw YAML::InvalidNode.
+TEST(FuzzFindings, AllanReportWithoutADriftKeyIsAnError) {
+  const TempDir dir;
+  const std::string path = dir.write("allan.yaml",
+                                     "drift:\n"
+                                     "  gyro_instability_deg_h: [1.25, 1.5, 0]\n"
+                                     "  accel_rrw_m_s2_sqrt_s: [1.0e-05, 2.0e-05, 0.0]\n");
+  EXPECT_ERROR_HAS(readAllanInstability(path), "allan.yaml:2:", "drift.accel_instability_mgal",
+                   "expected a sequence of 3 numbers");
+}
+
 constexpr const char* kPosHeader =
     "%  GPST  latitude(deg) longitude(deg) height(m) Q ns sdn(m) sde(m) sdu(m) sdne(m) sdeu(m) sdun(m) "
     "age(s) ratio\n";
