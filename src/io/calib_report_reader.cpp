@@ -38,9 +38,10 @@ Result<InRunInstability> readAllanInstability(const std::string& path) {
   const Result<YAML::Node> loaded = detail::loadYamlFile(path, "allan report");
   if (!loaded) return loaded.error();
   const YAML::Node& root = loaded.value();
-  // A const lookup into an empty, scalar or sequence document is an invalid node whose every use throws.
+  // A const lookup of a missing key, or into an empty, scalar or sequence document, is an
+  // invalid node on which everything but IsDefined() throws.
   const YAML::Node drift = root.IsMap() ? root["drift"] : YAML::Node();
-  if (!drift.IsMap()) {
+  if (!drift.IsDefined() || !drift.IsMap()) {
     return fileError(path, 0, "no drift block (expected the allan.yaml of tandem calib allan)");
   }
   InRunInstability out;

@@ -14,10 +14,10 @@ namespace {
 
 using testing::TempDir;
 
-// calib_report_fuzz: an empty allan.yaml threw YAML::InvalidNode out of the reader (std::terminate).
+// calib_report_fuzz: an empty allan.yaml, or one without a drift block, threw YAML::InvalidNode out of the reader (std::terminate).
 TEST(FuzzFindings, AllanReportThatIsNotAMapIsAnError) {
   const TempDir dir;
-  for (const char* text : {"", "42\n", "- 1\n- 2\n", "~\n"}) {
+  for (const char* text : {"", "42\n", "- 1\n- 2\n", "~\n", "source: imu.txt\n", "drift: 1\n"}) {
     EXPECT_ERROR_HAS(readAllanInstability(dir.write("allan.yaml", text)), "allan.yaml", "no drift block");
   }
 }
