@@ -1,11 +1,9 @@
-// io::loadScenarioKind and io::loadScenario (drive scenarios) on arbitrary bytes.
+// io::loadScenario (drive scenarios) on arbitrary bytes.
 #include "fuzz_support.h"
-#include "tandem/io/calib_scenario_config.h"
 #include "tandem/io/scenario_config.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = tandem::fuzz::writeInput(data, size, "scenario.yaml");
-  (void)tandem::io::loadScenarioKind(path);
   (void)tandem::io::loadScenario(path);
   return 0;
 }
