@@ -15,7 +15,7 @@ Result<Eigen::Vector3d> driftVector(const YAML::Node& drift, const std::string& 
                                     const char* key, double si_per_unit) {
   const YAML::Node node = drift[key];
   const auto line = [&](const YAML::Node& n) { return n.Mark().is_null() ? 0 : n.Mark().line + 1; };
-  if (!node.IsSequence() || node.size() != 3) {
+  if (!node.IsDefined() || !node.IsSequence() || node.size() != 3) {  // a missing key: IsSequence() throws
     return fileError(path, line(node.IsDefined() ? node : drift),
                      std::string("drift.") + key + ": expected a sequence of 3 numbers");
   }
@@ -38,9 +38,10 @@ Result<InRunInstability> readAllanInstability(const std::string& path) {
   const Result<YAML::Node> loaded = detail::loadYamlFile(path, "allan report");
   if (!loaded) return loaded.error();
   const YAML::Node& root = loaded.value();
-  // A const lookup into an empty, scalar or sequence document is an invalid node whose every use throws.
+  // A const lookup of a missing key, or into an empty, scalar or sequence document, is an
+  // invalid node on which everything but IsDefined() throws.
   const YAML::Node drift = root.IsMap() ? root["drift"] : YAML::Node();
-  if (!drift.IsMap()) {
+  if (!drift.IsDefined() || !drift.IsMap()) {
     return fileError(path, 0, "no drift block (expected the allan.yaml of tandem calib allan)");
   }
   InRunInstability out;

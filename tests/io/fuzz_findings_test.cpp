@@ -4,7 +4,9 @@
 
 #include "io_test_support.h"
 #include "tandem/io/calib_io.h"
+#include "tandem/io/estimator_config.h"
 #include "tandem/io/gnss_reader.h"
+#include "tandem/io/smoother_config.h"
 #include "tandem/io/trajectory_io.h"
 
 namespace tandem::io {
@@ -12,12 +14,23 @@ namespace {
 
 using testing::TempDir;
 
-// calib_report_fuzz: an empty allan.yaml threw YAML::InvalidNode out of the reader (std::terminate).
+// calib_report_fuzz: an empty allan.yaml, or one without a drift block, threw YAML::InvalidNode out of the reader (std::terminate).
 TEST(FuzzFindings, AllanReportThatIsNotAMapIsAnError) {
   const TempDir dir;
-  for (const char* text : {"", "42\n", "- 1\n- 2\n", "~\n"}) {
+  for (const char* text : {"", "42\n", "- 1\n- 2\n", "~\n", "source: imu.txt\n", "drift: 1\n"}) {
     EXPECT_ERROR_HAS(readAllanInstability(dir.write("allan.yaml", text)), "allan.yaml", "no drift block");
   }
+}
+
+// calib_report_fuzz: a drift block without one of the four keys threw YAML::InvalidNode.
+TEST(FuzzFindings, AllanReportWithoutADriftKeyIsAnError) {
+  const TempDir dir;
+  const std::string path = dir.write("allan.yaml",
+                                     "drift:\n"
+                                     "  gyro_instability_deg_h: [1.25, 1.5, 0]\n"
+                                     "  accel_rrw_m_s2_sqrt_s: [1.0e-05, 2.0e-05, 0.0]\n");
+  EXPECT_ERROR_HAS(readAllanInstability(path), "allan.yaml:2:", "drift.accel_instability_mgal",
+                   "expected a sequence of 3 numbers");
 }
 
 constexpr const char* kPosHeader =
@@ -42,6 +55,16 @@ TEST(FuzzFindings, RtklibWeekBeyond64BitNanosecondsIsAnError) {
   EXPECT_ERROR_HAS(readRtklibPos(dir.write("gnss.pos", text)), "gnss.pos:2:", "week seconds-of-week");
 }
 
+// gnss_rtklib_fuzz: ns = 2150000000 was converted to int (out of range: UB).
+TEST(FuzzFindings, RtklibQAndNsBeyondIntAreAnError) {
+  const TempDir dir;
+  for (const char* q_ns : {"1 2150000000", "1e10 21", "1 1000"}) {
+    const std::string text = std::string(kPosHeader) + "2025/07/08 19:34:18.499 40.1 -105.1 1601.4 " + q_ns +
+                             " 0.01 0.01 0.01 0 0 0 0 0\n";
+    EXPECT_ERROR_HAS(readRtklibPos(dir.write("gnss.pos", text)), "gnss.pos:2:", "expected integer Q and ns");
+  }
+}
+
 // trajectory_nav_fuzz: a week 50000 after the first row's overflowed the row's time.
 TEST(FuzzFindings, NavWeekJumpBeyond64BitNanosecondsIsAnError) {
   const TempDir dir;
@@ -55,6 +78,21 @@ TEST(FuzzFindings, TimeBeyond64BitNanosecondsIsAnError) {
   const TempDir dir;
   const std::string path = dir.write("gnss.txt", "9999999999.5 40.1 -105.1 1601.4 0.01 0.01 0.02\n");
   EXPECT_ERROR_HAS(readGnssI2nav(path), "gnss.txt:1:");
+}
+
+// A whole-number key beyond int was converted to int before its range check (UB): the ekf
+// and smoother sections of a run config.
+TEST(FuzzFindings, WholeNumberKeysBeyondIntAreAnError) {
+  const TempDir dir;
+  for (const char* value : {"1e20", "-1e20", "3e9"}) {
+    const std::string path = dir.write("run.yaml", std::string("imu: {file: imu.txt, rate_hz: 100}\n") +
+                                                       "ekf: {gate_reopen_after: " + value + "}\n" +
+                                                       "smoother: {max_iterations: " + value + "}\n");
+    const Result<RunConfig> run = loadRunConfig(path);
+    ASSERT_TRUE(run.ok()) << run.error().message;
+    EXPECT_ERROR_HAS(loadEkfConfig(run.value()), "run.yaml:2:", "gate_reopen_after");
+    EXPECT_ERROR_HAS(loadSmootherConfig(run.value()), "run.yaml:3:", "max_iterations", "whole number");
+  }
 }
 
 }  // namespace
