@@ -135,13 +135,11 @@ Status runHealth(const ekf::FilterRunSummary& summary, const RunInputs& inputs) 
 }
 
 // The RTS pass of a finite forward run is finite unless its covariances were singular: checked all the same.
-Status smoothedHealth(const std::vector<ekf::SmoothedEpoch>& smoothed) {
-  for (const ekf::SmoothedEpoch& e : smoothed) {
-    const NavState& n = e.state.nav;
-    if (!n.p_llh.allFinite() || !n.v_eb_n.allFinite() || !n.q_n_b.coeffs().allFinite() || !e.P_nav.allFinite()) {
-      return Error{"rts: the smoothed state became non-finite at t = " + std::to_string(n.t.seconds()) +
-                   " s; nothing written"};
-    }
+Status smoothedHealth(const ekf::SmoothedEpoch& e) {
+  const NavState& n = e.state.nav;
+  if (!n.p_llh.allFinite() || !n.v_eb_n.allFinite() || !n.q_n_b.coeffs().allFinite() || !e.P_nav.allFinite()) {
+    return Error{"rts: the smoothed state became non-finite at t = " + std::to_string(n.t.seconds()) +
+                 " s; nothing written"};
   }
   return Ok{};
 }
@@ -219,7 +217,7 @@ Status runFilterEstimators(const io::RunConfig& config, const RunInputs& inputs,
   CsvObserver csv(writer ? &*writer : nullptr, innovations ? &*innovations : nullptr);
   std::optional<ekf::RtsRecorder> recorder;
   if (!outputs.rts_path.empty()) {
-    recorder.emplace(filter, options.noise, options.mode == ekf::EkfOptions::Mode::kFeedback);
+    recorder.emplace(filter, options.noise, options.mode == ekf::EkfOptions::Mode::kFeedback, &inputs.imu);
   }
   std::vector<ekf::FilterObserver*> observers = {&csv};
   if (recorder) observers.push_back(&*recorder);
@@ -237,20 +235,25 @@ Status runFilterEstimators(const io::RunConfig& config, const RunInputs& inputs,
 
   if (recorder) {
     const auto t1 = std::chrono::steady_clock::now();
-    std::size_t failed = 0;
-    const std::vector<ekf::SmoothedEpoch> smoothed = recorder->smooth(&failed);
-    if (Status st = smoothedHealth(smoothed); !st) return st;
+    std::size_t failed = 0, smoothed = 0;
     auto w = io::TrajectoryWriter::open(outputs.rts_path, io::TrajectoryWriter::Format::kTandemCsv,
                                         estimateColumnNames());
     if (!w) return w.error();
     std::vector<double> extra;
-    for (const ekf::SmoothedEpoch& e : smoothed) {
-      estimateColumns(e.state, e.P_nav, extra);
-      w.value().write(e.state.nav, extra);
-    }
+    Status health = Ok{};
+    recorder->smooth(  // streamed in time order; a non-finite epoch stops it and nothing is committed
+        [&](const ekf::SmoothedEpoch& e) {
+          if (health = smoothedHealth(e); !health) return false;
+          estimateColumns(e.state, e.P_nav, extra);
+          w.value().write(e.state.nav, extra);
+          ++smoothed;
+          return true;
+        },
+        &failed);
+    if (!health) return health;
     if (Status st = w.value().commit(); !st) return st;
-    out << "rts: " << smoothed.size() << " epochs smoothed";
-    if (failed > 0) out << ", " << failed << " steps with a non-positive-definite prior";
+    out << "rts: " << smoothed << " epochs smoothed";
+    if (failed > 0) out << ", " << failed << " updates with a non-positive-definite prior";
     out << " (" << std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count() << " s)\n";
   }
   return Ok{};
@@ -273,7 +276,9 @@ Result<FilterRunResult> runFilterInMemory(const FilterSetup& setup, const RunInp
   MemoryObserver memory(request.ekf ? &forward : nullptr, request.keep_covariance, setup.state.nav.t,
                         inputs.imu.back().t, request.progress);
   std::optional<ekf::RtsRecorder> recorder;
-  if (request.rts) recorder.emplace(filter, options.noise, options.mode == ekf::EkfOptions::Mode::kFeedback);
+  if (request.rts) {
+    recorder.emplace(filter, options.noise, options.mode == ekf::EkfOptions::Mode::kFeedback, &inputs.imu);
+  }
   std::vector<ekf::FilterObserver*> observers = {&memory};
   if (recorder) observers.push_back(&*recorder);
   ekf::ObserverFanout fan(observers);
@@ -284,21 +289,26 @@ Result<FilterRunResult> runFilterInMemory(const FilterSetup& setup, const RunInp
   if (request.ekf) result.ekf = std::move(forward);
   if (recorder) {
     const auto t1 = std::chrono::steady_clock::now();
-    const std::vector<ekf::SmoothedEpoch> smoothed = recorder->smooth(&result.rts_failed_steps);
-    if (Status st = smoothedHealth(smoothed); !st) return st.error();
     eval::EstimatedTrajectory rts;
     rts.name = "rts";
-    rts.states.reserve(smoothed.size());
+    rts.states.reserve(result.summary.outputs);
     if (request.keep_covariance) {
-      rts.covariance.reserve(smoothed.size());
-      rts.sensors.reserve(smoothed.size());
+      rts.covariance.reserve(result.summary.outputs);
+      rts.sensors.reserve(result.summary.outputs);
     }
-    for (const ekf::SmoothedEpoch& e : smoothed) {
-      rts.states.push_back(e.state.nav);
-      if (!request.keep_covariance) continue;
-      rts.covariance.push_back(e.P_nav);
-      rts.sensors.push_back(sensorEstimate(e.state.sensors, e.sensor_var));
-    }
+    Status health = Ok{};
+    recorder->smooth(  // streamed in time order
+        [&](const ekf::SmoothedEpoch& e) {
+          if (health = smoothedHealth(e); !health) return false;
+          rts.states.push_back(e.state.nav);
+          if (request.keep_covariance) {
+            rts.covariance.push_back(e.P_nav);
+            rts.sensors.push_back(sensorEstimate(e.state.sensors, e.sensor_var));
+          }
+          return true;
+        },
+        &result.rts_failed_steps);
+    if (!health) return health.error();
     result.rts = std::move(rts);
     result.backward_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   }

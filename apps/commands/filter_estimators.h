@@ -48,7 +48,7 @@ struct FilterRunResult {
   ekf::FilterRunSummary summary;
   double forward_s = 0.0;            // wall time of the forward run [s]
   double backward_s = 0.0;           // of the RTS pass [s]
-  std::size_t rts_failed_steps = 0;  // steps with a non-positive-definite prior
+  std::size_t rts_failed_steps = 0;  // updates with a non-positive-definite prior (RtsRecorder::smooth)
   std::vector<Timestamp> gnss_used;  // every GNSS epoch the filter processed (accepted or not)
 };
 

@@ -24,6 +24,7 @@ FilterRunSummary runFilter(const imu::ImuLog& log, const std::vector<GnssEpoch>&
     return true;
   };
   const auto update = [&](const GnssEpoch& epoch) {
+    observer.onBeforeUpdate(ekf);
     const UpdateResult r = ekf.updateGnss(epoch);
     ++summary.gnss_epochs;
     if (broken("GNSS update")) return false;
@@ -71,12 +72,14 @@ FilterRunSummary runFilter(const imu::ImuLog& log, const std::vector<GnssEpoch>&
     }
     if (!consumed && !step(rest)) return finish();
     if (zupt_period_ns > 0 && ekf.time() >= next_zupt && ekf.isStatic()) {
+      observer.onBeforeUpdate(ekf);
       const UpdateResult r = ekf.updateStatic();
       if (broken("ZUPT/ZARU update")) return finish();
       observer.onUpdate(ekf, r);
       next_zupt = ekf.time().plusNanoseconds(zupt_period_ns);
     }
     if (nhc_period_ns > 0 && ekf.time() >= next_nhc) {
+      observer.onBeforeUpdate(ekf);
       const UpdateResult r = ekf.updateNonHolonomic();
       if (broken("NHC update")) return finish();
       observer.onUpdate(ekf, r);

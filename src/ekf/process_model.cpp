@@ -191,6 +191,55 @@ void propagateCovariance(const Transition& tr, StateMatrix& P) {
   P.bottomRightCorner<kSensorDim, kSensorDim>() = D_new;
 }
 
+namespace {
+
+using Mat9 = Eigen::Matrix<double, kNavDim, kNavDim>;
+using Mat9x12 = Eigen::Matrix<double, kNavDim, kSensorDim>;
+using Mat12 = Eigen::Matrix<double, kSensorDim, kSensorDim>;
+
+// X Ps for a 9-column X (Ps = phi_ns: velocity rows x (ba, sa), attitude rows x (bg, sg)).
+template <typename Derived>
+Eigen::Matrix<double, Derived::RowsAtCompileTime, kSensorDim> timesPs(const Transition& tr,
+                                                                     const Eigen::MatrixBase<Derived>& X) {
+  const auto ps = [&](int row, int col) { return tr.phi_ns.block<3, 3>(row, col); };
+  Eigen::Matrix<double, Derived::RowsAtCompileTime, kSensorDim> out;
+  out.template middleCols<3>(0) = X.template middleCols<3>(kAtt).lazyProduct(ps(kAtt, 0));
+  out.template middleCols<3>(kBa - kBg) = X.template middleCols<3>(kVel).lazyProduct(ps(kVel, kBa - kBg));
+  out.template middleCols<3>(kSg - kBg) = X.template middleCols<3>(kAtt).lazyProduct(ps(kAtt, kSg - kBg));
+  out.template middleCols<3>(kSa - kBg) = X.template middleCols<3>(kVel).lazyProduct(ps(kVel, kSa - kBg));
+  return out;
+}
+
+}  // namespace
+
+StateVector backpropagateAdjoint(const Transition& tr, const StateVector& lambda) {
+  StateVector out;
+  out.head<kNavDim>() = tr.phi_nn.transpose() * lambda.head<kNavDim>();
+  out.tail<kSensorDim>() = timesPs(tr, lambda.head<kNavDim>().transpose()).transpose() +
+                           tr.lambda.cwiseProduct(lambda.tail<kSensorDim>());
+  return out;
+}
+
+void backpropagateInformation(const Transition& tr, StateMatrix& Lambda) {
+  // Lambda = [X Y; Y^T Z]; Phi = [Pn Ps; 0 L]:
+  //   X' = Pn^T X Pn,  T = X Ps + Y L,  Y' = Pn^T T,  Z' = Ps^T T + L Y^T Ps + L Z L.
+  const Mat9 X = Lambda.topLeftCorner<kNavDim, kNavDim>();
+  const Mat9x12 Y = Lambda.topRightCorner<kNavDim, kSensorDim>();
+  const Mat12 Z = Lambda.bottomRightCorner<kSensorDim, kSensorDim>();
+  const Mat9x12 T = timesPs(tr, X) + Y * tr.lambda.asDiagonal();
+  Mat9 X_new = tr.phi_nn.transpose().lazyProduct(Mat9(X.lazyProduct(tr.phi_nn)));
+  X_new = 0.5 * (X_new + X_new.transpose()).eval();
+  const Mat9x12 Y_new = tr.phi_nn.transpose().lazyProduct(T);
+  const Mat12 YtPs = timesPs(tr, Eigen::Matrix<double, kSensorDim, kNavDim>(Y.transpose()));
+  Mat12 Z_new = timesPs(tr, Eigen::Matrix<double, kSensorDim, kNavDim>(T.transpose())).transpose() +
+                tr.lambda.asDiagonal() * YtPs + tr.lambda.asDiagonal() * Z * tr.lambda.asDiagonal();
+  Z_new = 0.5 * (Z_new + Z_new.transpose()).eval();
+  Lambda.topLeftCorner<kNavDim, kNavDim>() = X_new;
+  Lambda.topRightCorner<kNavDim, kSensorDim>() = Y_new;
+  Lambda.bottomLeftCorner<kSensorDim, kNavDim>() = Y_new.transpose();
+  Lambda.bottomRightCorner<kSensorDim, kSensorDim>() = Z_new;
+}
+
 StateVector propagateError(const Transition& tr, const StateVector& dx) {
   StateVector out;
   out.head<kNavDim>() = tr.phi_nn * dx.head<kNavDim>() + tr.phi_ns * dx.tail<kSensorDim>();

@@ -1,109 +1,235 @@
 #include "tandem/ekf/rts.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 
-#include "tandem/ekf/rts_step.h"
-
 namespace tandem::ekf {
+namespace {
 
-RtsRecorder::RtsRecorder(const Ekf& ekf, const imu::ImuNoise& noise, bool feedback)
-    : noise_(noise), feedback_(feedback), current_nominal_(ekf.nominal()) {
-  Node start;
-  start.first_step = 0;
-  start.P_post = ekf.covariance();
-  start.x_post = ekf.errorEstimate();
-  start.correction.setZero();
-  start.nominal_post = ekf.nominal();
-  nodes_.push_back(start);
+bool sameSample(const imu::ImuSample& a, const imu::ImuSample& b) {
+  return a.t == b.t && a.dt == b.dt && a.dtheta_b == b.dtheta_b && a.dv_b == b.dv_b;
+}
+
+StateMatrix symmetric(const StateMatrix& M) { return 0.5 * (M + M.transpose()); }
+
+SmoothedEpoch smoothedEpoch(const FilterState& nominal, const StateVector& x_s, const StateMatrix& P_s) {
+  SmoothedEpoch out;
+  out.state = applyCorrection(nominal, x_s);
+  out.P_nav = P_s.topLeftCorner<kNavDim, kNavDim>();
+  out.sensor_var = P_s.diagonal().tail<kSensorDim>();
+  return out;
+}
+
+}  // namespace
+
+RtsRecorder::RtsRecorder(const Ekf& ekf, const imu::ImuNoise& noise, bool feedback, const imu::ImuLog* log)
+    : noise_(noise), feedback_(feedback), log_(log), prior_sensors_(ekf.priorSensors()) {
+  addBoundary(ekf, false);
+}
+
+void RtsRecorder::addBoundary(const Ekf& ekf, bool update) {
+  Boundary b;
+  b.update = update;
+  b.step_index = steps_;
+  b.run = runs_.empty() ? 0 : runs_.size() - 1;
+  b.offset = runs_.empty() ? 0 : runs_.back().count;
+  b.phi = phi_segment_;
+  if (update) {
+    b.P_prior = P_before_update_;
+    b.x_prior = x_before_update_;
+  }
+  b.P_post = ekf.covariance();
+  if (update && feedback_) {
+    b.correction = ekf.lastCorrection();
+    b.x_post = b.correction;
+  } else {
+    b.correction.setZero();
+    b.x_post = ekf.errorEstimate();
+  }
+  b.nominal_post = ekf.nominal();
+  b.mech = ekf.mechanization();
+  boundaries_.push_back(std::move(b));
+  phi_segment_ = TransitionProduct{};
+  steps_in_segment_ = 0;
+}
+
+void RtsRecorder::addStep(const imu::ImuSample& raw) {
+  const bool last_is_log = !runs_.empty() && !runs_.back().piece;
+  if (last_is_log && !last_output_seen_) silent_steps_.push_back(steps_ - 1);
+  ++steps_;
+  last_output_seen_ = false;
+  if (log_ != nullptr) {
+    while (cursor_ < log_->size() && (*log_)[cursor_].t < raw.t) ++cursor_;
+    if (cursor_ < log_->size() && sameSample((*log_)[cursor_], raw)) {
+      if (last_is_log && runs_.back().first + runs_.back().count == cursor_) {
+        ++runs_.back().count;
+      } else {
+        runs_.push_back(StepRun{cursor_, 1, false});
+      }
+      ++cursor_;
+      return;
+    }
+  }
+  pieces_.push_back(Piece{raw, false});
+  runs_.push_back(StepRun{pieces_.size() - 1, 1, true});
 }
 
 void RtsRecorder::onPropagate(const Ekf& ekf, const imu::ImuSample& raw_step) {
-  current_nominal_ = ekf.nominal();
-  steps_.push_back(Step{current_nominal_, raw_step, false});
+  addStep(raw_step);
+  // Phi(e, b) <- Phi_j Phi(e, b).
+  const Transition& tr = ekf.lastTransition();
+  TransitionProduct& p = phi_segment_;
+  p.ns = tr.phi_nn.lazyProduct(p.ns) + tr.phi_ns * p.lambda.asDiagonal();
+  p.nn = tr.phi_nn.lazyProduct(Eigen::Matrix<double, kNavDim, kNavDim>(p.nn));
+  p.lambda = tr.lambda.cwiseProduct(p.lambda);
+  if (++steps_in_segment_ >= kCheckpointSteps) addBoundary(ekf, false);
+}
+
+void RtsRecorder::onBeforeUpdate(const Ekf& ekf) {
+  P_before_update_ = ekf.covariance();
+  x_before_update_ = ekf.errorEstimate();
 }
 
 void RtsRecorder::onUpdate(const Ekf& ekf, const UpdateResult& result) {
-  if (!result.accepted) return;
-  Node node;
-  node.first_step = steps_.size();
-  node.P_post = ekf.covariance();
-  if (feedback_) {
-    node.correction = ekf.lastCorrection();
-    node.x_post = node.correction;
-  } else {
-    node.correction.setZero();
-    node.x_post = ekf.errorEstimate();
-  }
-  node.nominal_post = ekf.nominal();
-  current_nominal_ = ekf.nominal();
-  nodes_.push_back(node);
+  if (result.accepted) addBoundary(ekf, true);
 }
 
 void RtsRecorder::onOutput(const Ekf& /*ekf*/) {
-  if (!steps_.empty()) steps_.back().output_at_end = true;
+  if (runs_.empty()) return;
+  if (runs_.back().piece) pieces_[runs_.back().first].output_at_end = true;
+  last_output_seen_ = true;
 }
 
-std::vector<SmoothedEpoch> RtsRecorder::smooth(std::size_t* failed_steps) const {
-  std::vector<SmoothedEpoch> reversed;
-  std::size_t outputs = 0;
-  for (const Step& step : steps_) outputs += step.output_at_end ? 1 : 0;
-  reversed.reserve(outputs);
-  std::size_t failures = 0;
-  StateVector x_s_node_next = StateVector::Zero();  // smoothed at the next node, relative to its post nominal
-  StateMatrix P_s_node_next = StateMatrix::Zero();
-  std::vector<StateMatrix> P;
-  std::vector<StateVector> x;
-  std::vector<Transition> tr;
-  for (std::size_t k = nodes_.size(); k-- > 0;) {
-    const Node& node = nodes_[k];
-    const bool last = (k + 1 == nodes_.size());
-    const std::size_t begin = node.first_step;
-    const std::size_t end = last ? steps_.size() : nodes_[k + 1].first_step;
-    const std::size_t m = end - begin;
-    // Forward again through the interval: the filter's own priors, relative to
-    // the nominal after the node's reset.
-    P.resize(m + 1);
-    x.resize(m + 1);
-    tr.resize(m);
-    P[0] = node.P_post;
-    x[0] = node.x_post - node.correction;
-    for (std::size_t i = 0; i < m; ++i) {
-      const Step& step = steps_[begin + i];
-      const FilterState& before = (i == 0) ? node.nominal_post : steps_[begin + i - 1].nominal_after;
-      const imu::ImuSample s = compensate(step.sample, before.sensors);
-      tr[i] = discreteTransition(before.nav, s.dtheta_b / s.dt, s.dv_b / s.dt, s.dt, noise_);
-      P[i + 1] = P[i];
-      propagateCovariance(tr[i], P[i + 1]);
-      x[i + 1] = feedback_ ? StateVector::Zero() : propagateError(tr[i], x[i]);
+// Pass 1: the adjoints at the end of every segment, from the last to the first, by
+// the segments' transition products; converted at each update (rts.h).
+std::vector<RtsRecorder::SegmentEnd> RtsRecorder::adjointsAtBoundaries(std::size_t* failed_nodes) const {
+  const std::size_t n = boundaries_.size();
+  std::vector<SegmentEnd> ends(n);
+  Adjoint a;  // zero at the end of the run: the smoothed estimate is the filter's there
+  for (std::size_t k = n; k-- > 0;) {
+    ends[k].adjoint = a;
+    if (k == 0) break;
+    if (k + 1 < n) {  // through segment k to its start
+      const TransitionProduct& p = boundaries_[k + 1].phi;
+      StateMatrix phi = StateMatrix::Zero();
+      phi.topLeftCorner<kNavDim, kNavDim>() = p.nn;
+      phi.topRightCorner<kNavDim, kSensorDim>() = p.ns;
+      phi.bottomRightCorner<kSensorDim, kSensorDim>() = p.lambda.asDiagonal();
+      a.lambda = phi.transpose() * a.lambda;
+      a.Lambda = symmetric(phi.transpose().lazyProduct(StateMatrix(a.Lambda.lazyProduct(phi))));
     }
-    // Backward through the interval.
-    StateVector x_s = last ? x[m] : StateVector(x_s_node_next + nodes_[k + 1].correction);
-    StateMatrix P_s = last ? P[m] : P_s_node_next;
-    for (std::size_t i = m; i-- > 0;) {
-      const Step& step = steps_[begin + i];
-      if (step.output_at_end) {
-        SmoothedEpoch out;
-        if (i + 1 == m && !last) {
-          out.state = applyCorrection(nodes_[k + 1].nominal_post, x_s - nodes_[k + 1].correction);
-        } else {
-          out.state = applyCorrection(step.nominal_after, x_s);
-        }
-        out.P_nav = P_s.topLeftCorner<kNavDim, kNavDim>();
-        out.sensor_var = P_s.diagonal().tail<kSensorDim>();
-        reversed.push_back(out);
-      }
-      const RtsResult<kStateDim> r =
-          rtsBackwardStep<kStateDim>(P[i], x[i], tr[i].densePhi(), P[i + 1], x[i + 1], x_s, P_s);
-      if (!r.ok) ++failures;
-      x_s = r.x;
-      P_s = r.P;
-    }
-    x_s_node_next = x_s;
-    P_s_node_next = P_s;
+    const Boundary& b = boundaries_[k];
+    if (!b.update) continue;  // a checkpoint: prior and posterior are the same
+    // The smoothed estimate at the update (relative to the post-update nominal) ...
+    const StateVector x_s = b.x_post - b.correction + b.P_post * a.lambda;
+    const StateMatrix P_s = symmetric(b.P_post - b.P_post.lazyProduct(StateMatrix(a.Lambda.lazyProduct(b.P_post))));
+    ends[k - 1].at_node = smoothedEpoch(b.nominal_post, x_s, P_s);
+    // ... and the adjoints on its prior side: lambda = P^-1 (x_s - x), Lambda = P^-1 (P - P_s) P^-1.
+    // LDLT (pivoted) also copes with a semi-definite prior, e.g. states with zero noise.
+    const Eigen::LDLT<StateMatrix> ldlt(b.P_prior);
+    if (ldlt.info() != Eigen::Success && failed_nodes != nullptr) ++*failed_nodes;
+    a.lambda = ldlt.solve(StateVector(x_s + b.correction - b.x_prior));
+    const StateMatrix G = ldlt.solve(StateMatrix(b.P_prior - P_s));
+    a.Lambda = symmetric(ldlt.solve(StateMatrix(G.transpose())));
   }
-  if (failed_steps != nullptr) *failed_steps = failures;
-  std::reverse(reversed.begin(), reversed.end());
-  return reversed;
+  return ends;
+}
+
+// Pass 2 for one segment: replay it, the adjoints backwards through it, emit in time order.
+bool RtsRecorder::smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& s, const Sink& sink) const {
+  const Boundary& b = boundaries_[k];
+  const bool has_end = k + 1 < boundaries_.size();
+  const std::size_t m = (has_end ? boundaries_[k + 1].step_index : steps_) - b.step_index;
+  if (m == 0) return true;
+  s.transition.resize(m);
+  s.P.resize(m);
+  s.x.resize(m);
+  s.nominal.resize(m);
+  s.output.resize(m);
+  s.epochs.resize(m);
+  // Forward: the filter's own propagation (Ekf::propagate), bit-identical.
+  ins::Strapdown mech = b.mech;
+  FilterState nominal = b.nominal_post;
+  StateMatrix P = b.P_post;
+  StateVector x = b.x_post - b.correction;
+  std::size_t run = b.run, offset = b.offset;
+  for (std::size_t i = 0; i < m; ++i) {
+    if (offset == runs_[run].count) {
+      ++run;
+      offset = 0;
+    }
+    const StepRun& r = runs_[run];
+    const imu::ImuSample& raw = r.piece ? pieces_[r.first].sample : (*log_)[r.first + offset];
+    const std::size_t global = b.step_index + i;
+    s.output[i] = r.piece ? pieces_[r.first].output_at_end
+                          : !(global + 1 == steps_ && !last_output_seen_) &&
+                                !std::binary_search(silent_steps_.begin(), silent_steps_.end(), global);
+    ++offset;
+    const imu::ImuSample c = compensate(raw, nominal.sensors);
+    s.transition[i] = discreteTransition(nominal.nav, c.dtheta_b / c.dt, c.dv_b / c.dt, c.dt, noise_);
+    mech.update(c);
+    nominal.nav = mech.state();
+    propagateCovariance(s.transition[i], P);
+    if (feedback_) {
+      const double decay = s.transition[i].lambda[0];
+      const auto relax = [decay](Eigen::Vector3d& v, const Eigen::Vector3d& v0) { v = v0 + decay * (v - v0); };
+      relax(nominal.sensors.gyro_bias, prior_sensors_.gyro_bias);
+      relax(nominal.sensors.accel_bias, prior_sensors_.accel_bias);
+      relax(nominal.sensors.gyro_scale, prior_sensors_.gyro_scale);
+      relax(nominal.sensors.accel_scale, prior_sensors_.accel_scale);
+    } else {
+      x = propagateError(s.transition[i], x);
+    }
+    s.P[i] = P;
+    s.x[i] = x;
+    s.nominal[i] = nominal;
+  }
+  // Backward: x_s = x + P lambda, P_s = P - P Lambda P (its navigation block and sensor diagonal).
+  Adjoint a = end.adjoint;
+  for (std::size_t i = m; i-- > 0;) {
+    if (s.output[i]) {
+      if (i + 1 == m && has_end && boundaries_[k + 1].update) {
+        s.epochs[i] = end.at_node;
+      } else {
+        const StateMatrix& Pi = s.P[i];
+        const StateMatrix W = a.Lambda.lazyProduct(Pi);
+        SmoothedEpoch& e = s.epochs[i];
+        e.state = applyCorrection(s.nominal[i], StateVector(s.x[i] + Pi * a.lambda));
+        const Eigen::Matrix<double, kNavDim, kNavDim> PLP = Pi.topRows<kNavDim>().lazyProduct(W.leftCols<kNavDim>());
+        e.P_nav = Pi.topLeftCorner<kNavDim, kNavDim>() - 0.5 * (PLP + PLP.transpose());
+        for (int j = 0; j < kSensorDim; ++j) {
+          e.sensor_var[j] = Pi(kNavDim + j, kNavDim + j) - Pi.row(kNavDim + j).dot(W.col(kNavDim + j));
+        }
+      }
+    }
+    if (i == 0) break;  // the adjoints at the segment's start are pass 1's
+    a.lambda = backpropagateAdjoint(s.transition[i], a.lambda);
+    backpropagateInformation(s.transition[i], a.Lambda);
+  }
+  for (std::size_t i = 0; i < m; ++i) {
+    if (s.output[i] && !sink(s.epochs[i])) return false;
+  }
+  return true;
+}
+
+void RtsRecorder::smooth(const Sink& sink, std::size_t* failed_nodes) const {
+  if (failed_nodes != nullptr) *failed_nodes = 0;
+  const std::vector<SegmentEnd> ends = adjointsAtBoundaries(failed_nodes);
+  Scratch scratch;
+  for (std::size_t k = 0; k < boundaries_.size(); ++k) {
+    if (!smoothSegment(k, ends[k], scratch, sink)) return;
+  }
+}
+
+std::vector<SmoothedEpoch> RtsRecorder::smooth(std::size_t* failed_nodes) const {
+  std::vector<SmoothedEpoch> out;
+  smooth(
+      [&out](const SmoothedEpoch& e) {
+        out.push_back(e);
+        return true;
+      },
+      failed_nodes);
+  return out;
 }
 
 }  // namespace tandem::ekf

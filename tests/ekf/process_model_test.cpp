@@ -116,6 +116,23 @@ TEST(ProcessModel, BlockPropagationEqualsDenseProduct) {
   EXPECT_LT((propagateError(tr, x) - tr.densePhi() * x).norm(), 1e-13);
 }
 
+TEST(ProcessModel, BlockBackpropagationEqualsDenseProduct) {
+  // The RTS pass's adjoint recursions: Phi^T lambda and Phi^T Lambda Phi.
+  const FilterState s = nominalState(3.0);
+  imu::ImuNoise noise;
+  const Transition tr = discreteTransition(s.nav, Eigen::Vector3d(0.01, 0.02, 0.3), Eigen::Vector3d(1, 2, -9.8),
+                                           0.005, noise);
+  const StateMatrix phi = tr.densePhi();
+  const StateMatrix M = StateMatrix::Random();
+  StateMatrix Lambda = M * M.transpose();
+  const StateMatrix dense = phi.transpose() * Lambda * phi;
+  backpropagateInformation(tr, Lambda);
+  EXPECT_LT((Lambda - dense).norm(), 1e-13 * dense.norm());
+  EXPECT_EQ((Lambda - Lambda.transpose()).norm(), 0.0);
+  const StateVector lambda = StateVector::Random();
+  EXPECT_LT((backpropagateAdjoint(tr, lambda) - phi.transpose() * lambda).norm(), 1e-13);
+}
+
 TEST(ProcessModel, GaussMarkovDiscretizationIsExact) {
   // sigma^2 stays constant in steady state: lambda^2 sigma^2 + q = sigma^2.
   imu::ImuNoise noise;

@@ -102,6 +102,10 @@ class Ekf {
   const StateVector& errorEstimate() const { return dx_; }
   const StateMatrix& covariance() const { return P_; }
   const Transition& lastTransition() const { return transition_; }
+  // What a replay of the propagation needs (RtsRecorder): the mechanization with its
+  // coning/sculling history, and the Gauss-Markov mean the feedback sensor errors relax to.
+  const ins::Strapdown& mechanization() const { return mech_; }
+  const SensorErrors& priorSensors() const { return prior_sensors_; }
   const EkfStats& stats() const { return stats_; }
   // Numerical health: the nominal state, the error estimate and the covariance
   // diagonal are all finite (checked by runFilter after every step and update).

@@ -24,6 +24,8 @@ class FilterObserver {
   virtual void onPropagate(const Ekf& /*ekf*/, const imu::ImuSample& /*compensated_step*/) {}
   // After each GNSS epoch inside the run (accepted or rejected).
   virtual void onGnss(const Ekf& /*ekf*/, const GnssEpoch& /*epoch*/, const UpdateResult& /*result*/) {}
+  // Just before every measurement update, GNSS or pseudo-measurement (the prior).
+  virtual void onBeforeUpdate(const Ekf& /*ekf*/) {}
   // After every measurement update, GNSS or pseudo-measurement (accepted or rejected).
   virtual void onUpdate(const Ekf& /*ekf*/, const UpdateResult& /*result*/) {}
   // At each IMU sample end, after any update at that instant.
@@ -39,6 +41,9 @@ class ObserverFanout : public FilterObserver {
   }
   void onGnss(const Ekf& e, const GnssEpoch& g, const UpdateResult& r) override {
     for (FilterObserver* o : observers_) o->onGnss(e, g, r);
+  }
+  void onBeforeUpdate(const Ekf& e) override {
+    for (FilterObserver* o : observers_) o->onBeforeUpdate(e);
   }
   void onUpdate(const Ekf& e, const UpdateResult& r) override {
     for (FilterObserver* o : observers_) o->onUpdate(e, r);

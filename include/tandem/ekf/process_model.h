@@ -50,4 +50,10 @@ void propagateCovariance(const Transition& transition, StateMatrix& P);
 // x <- Phi x (feed-forward mode propagates the error estimate itself).
 StateVector propagateError(const Transition& transition, const StateVector& dx);
 
+// The adjoint (Bryson-Frazier) recursions of the RTS pass, backwards over one step:
+// lambda <- Phi^T lambda and Lambda <- Phi^T Lambda Phi, using the block structure
+// (agree with the dense products to round-off, tested); Lambda kept symmetric.
+StateVector backpropagateAdjoint(const Transition& transition, const StateVector& lambda);
+void backpropagateInformation(const Transition& transition, StateMatrix& Lambda);
+
 }  // namespace tandem::ekf
