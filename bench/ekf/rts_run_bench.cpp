@@ -40,6 +40,7 @@ RunFigures run(const std::string& config, const std::string& estimators, const s
   RunFigures f;
   const std::string log_path = out_dir + ".log";
   const auto t0 = std::chrono::steady_clock::now();
+  std::fflush(stdout);  // the child must not inherit unflushed output
   const pid_t pid = fork();
   if (pid == 0) {
     std::FILE* log = std::freopen(log_path.c_str(), "w", stdout);
