@@ -129,7 +129,7 @@ Result<std::vector<EstimatorOutput>> runFilterFamily(const EstimatorContext& c, 
     s.precision(3);
     s << "backward pass over " << out.trajectory.states.size() << " epochs (" << r.backward_s
       << " s, after the forward run)";
-    if (r.rts_failed_steps > 0) s << ", " << r.rts_failed_steps << " steps with a non-positive-definite prior";
+    if (r.rts_failed_steps > 0) s << ", " << r.rts_failed_steps << " updates with a non-positive-definite prior";
     out.summary = s.str();
     out.gnss_used = r.gnss_used;
     v.push_back(std::move(out));

@@ -79,7 +79,7 @@ struct EkfStats {
   std::size_t nhc_updates = 0;
   std::size_t nhc_rejected = 0;
   std::size_t zupt_updates = 0;   // zero-velocity + zero-rate pairs applied
-  std::size_t zupt_rejected = 0;  // static epochs where the zero-velocity or the zero-rate update was not applied
+  std::size_t zupt_rejected = 0;  // static epochs whose joint zero-velocity/zero-rate update was rejected
 };
 
 class Ekf {
@@ -93,7 +93,7 @@ class Ekf {
   // Non-holonomic pseudo-measurement at the current time (options.nhc_std).
   UpdateResult updateNonHolonomic();
   // Whether the recent IMU window is static, and the zero-velocity / zero-rate
-  // updates for that case (both applied; returns the velocity one's result).
+  // updates for that case (one joint 6-dim update: z = [-v; w - C^T w_ie]).
   bool isStatic() const { return detector_.isStatic(); }
   UpdateResult updateStatic();
   const EkfOptions& options() const { return options_; }
@@ -103,6 +103,11 @@ class Ekf {
   const FilterState& nominal() const { return nominal_; }
   const StateVector& errorEstimate() const { return dx_; }
   const StateMatrix& covariance() const { return P_; }
+  const Transition& lastTransition() const { return transition_; }
+  // What a replay of the propagation needs (RtsRecorder): the mechanization with its
+  // coning/sculling history, and the Gauss-Markov mean the feedback sensor errors relax to.
+  const ins::Strapdown& mechanization() const { return mech_; }
+  const SensorErrors& priorSensors() const { return prior_sensors_; }
   const EkfStats& stats() const { return stats_; }
   // Numerical health: the nominal state, the error estimate and the covariance
   // diagonal are all finite (checked by runFilter after every step and update).
