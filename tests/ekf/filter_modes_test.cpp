@@ -251,3 +251,36 @@ TEST(Health, ANonFiniteStateStopsTheRunBeforeAnyObserverSeesIt) {
 
 }  // namespace
 }  // namespace tandem::ekf
+
+namespace tandem::ekf {
+namespace {
+
+// RTS with ZUPT/ZARU: the static pair is one update (one correction the recorder can replay). With the two
+// sequential updates the recorder replayed only the second correction (and none when only the zero-rate half
+// was accepted): the smoothed track jumped at every static epoch. Checked: a smoothed variance never exceeds
+// the filter's, and the smoothed velocity at standstill is zero within its 3 sigma.
+TEST(Health, RtsWithZuptIsAtLeastAsGoodAsTheFilterAtEveryEpoch) {
+  const sim::SimOutput o = simulateOrDie(testing::drive120(imu::ImuGrade::kAutomotive, 29));  // static 10 s
+  EkfOptions opt = driveOptions(imu::ImuGrade::kAutomotive, EkfOptions::Mode::kFeedback, true, kLever);
+  opt.zupt = true;
+  const RunResult r = runDrive(o, opt, true);
+  ASSERT_GT(r.summary.stats.zupt_updates, 10u);
+  ASSERT_EQ(r.rts_states.size(), r.ekf_states.size());
+  std::size_t worse = 0, static_outside = 0, static_epochs = 0;
+  for (std::size_t k = 0; k < r.rts_states.size(); ++k) {
+    for (int i = 0; i < kNavDim; ++i) worse += r.rts_P[k][i] > r.ekf_P[k][i] * (1.0 + 1e-6) + 1e-15 ? 1 : 0;
+    const double t = secondsBetween(o.truth.front().t, r.rts_states[k].nav.t);
+    if (t > 1.0 && t < 9.0) {
+      ++static_epochs;
+      for (int i = 0; i < 3; ++i) {
+        static_outside += std::abs(r.rts_states[k].nav.v_eb_n[i]) > 3.0 * std::sqrt(r.rts_P[k][kVel + i]) ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_EQ(worse, 0u);
+  EXPECT_GT(static_epochs, 1000u);
+  EXPECT_LE(static_outside, static_epochs * 3 / 100) << "of " << 3 * static_epochs << " components";
+}
+
+}  // namespace
+}  // namespace tandem::ekf
