@@ -1,5 +1,6 @@
 #include "commands/filter_estimators.h"
 
+#include <algorithm>
 #include <chrono>
 #include <ostream>
 #include <sstream>
@@ -17,34 +18,55 @@
 namespace tandem::app {
 namespace {
 
+Result<ins::AlignmentResult> alignFrom(Timestamp start, const RunInputs& inputs, const ins::AlignmentOptions& a) {
+  const auto imu0 = std::find_if(inputs.imu.begin(), inputs.imu.end(),
+                                 [&](const imu::ImuSample& s) { return s.t.plusSeconds(-s.dt) >= start; });
+  const auto gnss0 = std::find_if(inputs.gnss.begin(), inputs.gnss.end(), [&](const GnssEpoch& e) { return e.t >= start; });
+  if (imu0 == inputs.imu.end() || gnss0 == inputs.gnss.end()) {
+    return Error{"alignment: no IMU or GNSS data after initial.time_s = " + std::to_string(start.seconds()) + " s"};
+  }
+  return ins::align(imu::ImuLog(imu0, inputs.imu.end()), std::vector<GnssEpoch>(gnss0, inputs.gnss.end()), a);
+}
+
 Result<FilterSetup> initialFilterState(const io::RunConfig& config, const io::EkfConfig& ekf_config,
                                        const RunInputs& inputs) {
   const io::InitialConfig& ini = config.initial;
   FilterSetup start;
+  Eigen::Vector3d rpy_std = ini.rpy_std;
   start.state.sensors.gyro_bias = ini.gyro_bias;
   start.state.sensors.accel_bias = ini.accel_bias;
   start.state.sensors.gyro_scale = ini.gyro_scale;
   start.state.sensors.accel_scale = ini.accel_scale;
-  if (ini.align == "none") {
+  // Without an attitude the heading comes from the data (align: motion).
+  if (ini.align == "none" && ini.rpy) {
     auto nav = initialState(config, inputs);
     if (!nav) return nav.error();
     start.state.nav = nav.value();
     start.how = "initial state from the config";
   } else {
     ins::AlignmentOptions a;
-    a.method = ini.align == "static" ? ins::AlignmentOptions::Method::kStatic : ins::AlignmentOptions::Method::kMotion;
+    a.method = ini.align == "static"  ? ins::AlignmentOptions::Method::kStatic
+               : ini.align == "track" ? ins::AlignmentOptions::Method::kTrack
+                                      : ins::AlignmentOptions::Method::kMotion;
     a.min_speed = ekf_config.align_min_speed;
     a.max_static_speed = ekf_config.align_static_speed;
     a.max_static_duration = ekf_config.align_max_static;
     a.gyrocompass = ekf_config.gyrocompass;
+    a.gsf_models = ekf_config.gsf_models;
+    a.gsf_yaw_std = ekf_config.gsf_yaw_std;
     a.p_b_a_b = config.gnss ? config.gnss->p_b_a_b : Eigen::Vector3d::Zero();
-    auto aligned = ins::align(inputs.imu, inputs.gnss, a);
+    // initial.time_s given: align on the data from there on (a start anywhere in the log).
+    auto aligned = ini.time_s ? alignFrom(Timestamp::fromSeconds(*ini.time_s), inputs, a)
+                              : ins::align(inputs.imu, inputs.gnss, a);
     if (!aligned) return fileError(config.source_path, 0, aligned.error().message);
     start.state.nav = aligned.value().state;
     start.state.sensors.gyro_bias += aligned.value().gyro_bias;
     start.how = aligned.value().method;
+    start.heading_converged = aligned.value().heading_converged;
+    // The estimated heading's own std replaces the configured yaw std.
+    if (aligned.value().yaw_std) rpy_std.z() = *aligned.value().yaw_std;
   }
-  start.P = ekf::initialCovariance(ini.pos_std_n, ini.vel_std_n, ini.rpy_std, config.imu.noise);
+  start.P = ekf::initialCovariance(ini.pos_std_n, ini.vel_std_n, rpy_std, config.imu.noise);
   return start;
 }
 

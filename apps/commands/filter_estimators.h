@@ -23,6 +23,7 @@ struct FilterSetup {
   ekf::StateMatrix P;
   ekf::EkfOptions options;
   std::string how;  // how the initial state was obtained
+  bool heading_converged = true;  // false: started with a wide heading std (the log never showed it)
 };
 Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& inputs);
 // The start of the free-inertial `ins`: the filter's (aligned, sensors compensated) with a gnss section,

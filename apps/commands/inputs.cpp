@@ -111,7 +111,7 @@ Result<NavState> initialState(const io::RunConfig& config, const RunInputs& inpu
   }
   if (!ini.rpy) {
     return fileError(config.source_path, 0,
-                     "initial.rpy_deg is required for the ins estimator (no alignment yet)");
+                     "initial.rpy_deg is required for the ins estimator without GNSS (the heading comes from GNSS otherwise)");
   }
   s.q_n_b = quatFromEuler(*ini.rpy);
   const Timestamp imu_start = inputs.imu.front().t.plusSeconds(-inputs.imu.front().dt);

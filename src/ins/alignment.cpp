@@ -1,5 +1,7 @@
 #include "tandem/ins/alignment.h"
 
+#include "alignment_detail.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,41 +11,10 @@
 #include "tandem/ins/strapdown.h"
 
 namespace tandem::ins {
-namespace {
 
-// GNSS velocity of epoch i (its own, or differenced from the neighbours).
-std::optional<Eigen::Vector3d> gnssVelocity(const std::vector<GnssEpoch>& gnss, std::size_t i) {
-  if (gnss[i].has_velocity) return gnss[i].v_n;
-  if (i == 0 || i + 1 >= gnss.size()) return std::nullopt;
-  const double dt = secondsBetween(gnss[i - 1].t, gnss[i + 1].t);
-  if (dt <= 0.0 || dt > 3.0) return std::nullopt;
-  return geodesy::nedFromLlhDelta(gnss[i - 1].p_llh, gnss[i + 1].p_llh) / dt;
-}
-
-struct MeanImu {
-  Eigen::Vector3d f = Eigen::Vector3d::Zero();
-  Eigen::Vector3d w = Eigen::Vector3d::Zero();
-  double duration = 0.0;
-};
-
-MeanImu meanOver(const imu::ImuLog& log, Timestamp t0, Timestamp t1) {
-  MeanImu m;
-  Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dtheta = Eigen::Vector3d::Zero();
-  for (const imu::ImuSample& s : log) {
-    if (s.t <= t0) continue;
-    if (s.t > t1) break;
-    dv += s.dv_b;
-    dtheta += s.dtheta_b;
-    m.duration += s.dt;
-  }
-  if (m.duration > 0.0) {
-    m.f = dv / m.duration;
-    m.w = dtheta / m.duration;
-  }
-  return m;
-}
-
-}  // namespace
+using detail::gnssVelocity;
+using detail::MeanImu;
+using detail::meanOver;
 
 double gyrocompassYawStd(double gyro_bias_std, double arw, double duration, double lat) {
   const double horizontal_rate = geodesy::kEarthRate * std::cos(lat);
@@ -118,7 +89,11 @@ Result<AlignmentResult> align(const imu::ImuLog& log, const std::vector<GnssEpoc
     return result;
   }
 
-  // Heading from motion: first epoch after the static start faster than min_speed.
+  if (options.method != AlignmentOptions::Method::kTrack) {
+    return detail::alignByYawGsf(log, gnss, options, static_end, level, still.duration >= 1.0, result);
+  }
+
+  // Heading from the GNSS track: first epoch after the static start faster than min_speed.
   std::size_t k = first_moving;
   std::optional<Eigen::Vector3d> v_gnss;
   for (; k < gnss.size(); ++k) {

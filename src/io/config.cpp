@@ -148,7 +148,7 @@ void parseInitial(const YAML::Node& node, YamlFields& f, InitialConfig& init) {
   f.vector3(node, s, "pos_std_m", 1.0, kNonNeg, true, init.pos_std_n);
   f.vector3(node, s, "vel_std_m_s", 1.0, kNonNeg, true, init.vel_std_n);
   f.vector3(node, s, "rpy_std_deg", u::kDegToRad, kNonNeg, true, init.rpy_std);
-  f.choice(node, s, "align", {"none", "static", "motion"}, init.align);
+  f.choice(node, s, "align", {"none", "static", "motion", "track"}, init.align);
   f.vector3(node, s, "gyro_bias_deg_h", u::kDegPerHourToRadPerSec, kAny, true, init.gyro_bias);
   f.vector3(node, s, "accel_bias_mgal", u::kMilliGalToMPerSec2, kAny, true, init.accel_bias);
   f.vector3(node, s, "gyro_scale_ppm", u::kPpm, kAny, true, init.gyro_scale);

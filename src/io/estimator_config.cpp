@@ -20,7 +20,7 @@ Result<EkfConfig> loadEkfConfig(const RunConfig& config) {
   const std::string s = "ekf";
   f.checkMap(ekf, s,
              {"mode", "gate_probability", "gate_reopen_after", "float_std_factor", "single_std_factor",
-              "align_min_speed_m_s", "align_static_speed_m_s", "align_max_static_s", "gyrocompass", "nhc",
+              "align_min_speed_m_s", "align_static_speed_m_s", "align_max_static_s", "gyrocompass", "gsf_models", "gsf_yaw_std_deg", "nhc",
               "nhc_std_m_s", "nhc_rate_hz", "nhc_lever_arm_m", "zupt", "zupt_rate_hz", "zupt_std_m_s", "zaru_std_deg_s",
               "static_window_s", "static_gyro_std_deg_s", "static_accel_std_m_s2", "static_max_rate_deg_s"});
   f.choice(ekf, s, "mode", {"feedback", "feedforward"}, out.mode);
@@ -39,6 +39,10 @@ Result<EkfConfig> loadEkfConfig(const RunConfig& config) {
   f.number(ekf, s, "align_max_static_s", 1.0, detail::Sign::kPositive, detail::Need::kOptional,
            out.align_max_static);
   f.boolean(ekf, s, "gyrocompass", out.gyrocompass);
+  double models = out.gsf_models;
+  f.number(ekf, s, "gsf_models", 1.0, detail::Sign::kPositive, detail::Need::kOptional, models);
+  f.number(ekf, s, "gsf_yaw_std_deg", units::kDegToRad, detail::Sign::kPositive, detail::Need::kOptional,
+           out.gsf_yaw_std);
   f.boolean(ekf, s, "nhc", out.nhc);
   f.vector2(ekf, s, "nhc_std_m_s", 1.0, detail::Sign::kPositive, true, out.nhc_std);
   f.number(ekf, s, "nhc_rate_hz", 1.0, detail::Sign::kPositive, detail::Need::kOptional, out.nhc_rate_hz);
@@ -65,6 +69,11 @@ Result<EkfConfig> loadEkfConfig(const RunConfig& config) {
     return f.error();
   }
   out.gate_reopen_after = static_cast<int>(reopen);
+  if (!(models >= 2.0 && models <= 360.0) || models != std::floor(models)) {
+    f.fail(ekf["gsf_models"], "ekf.gsf_models must be a whole number of yaw hypotheses in [2, 360]");
+    return f.error();
+  }
+  out.gsf_models = static_cast<int>(models);
   return out;
 }
 

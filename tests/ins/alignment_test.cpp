@@ -67,13 +67,13 @@ TEST(Gyrocompass, NoiseFreeStaticGivesTheTrueHeading) {
   }
 }
 
-TEST(MotionAlignment, HeadingFromGnssVelocityAfterStaticLevelling) {
+TEST(TrackAlignment, HeadingFromGnssVelocityAfterStaticLevelling) {
   for (double yaw_deg : {-150.0, 30.0, 100.0}) {
     auto sim = sim::simulate(staticThenDrive(40.0, yaw_deg, true));
     ASSERT_TRUE(sim.ok()) << sim.error().message;
     const sim::SimOutput& o = sim.value();
     AlignmentOptions opt;
-    opt.method = AlignmentOptions::Method::kMotion;
+    opt.method = AlignmentOptions::Method::kTrack;
     opt.min_speed = 3.0;
     opt.p_b_a_b = Eigen::Vector3d(0.5, 0.2, -1.0);
     auto a = align(o.imu_measured, o.gnss, opt);
@@ -111,7 +111,8 @@ TEST(Gyrocompass, OnlyGradesThatSeeEarthRate) {
 TEST(Alignment, ClearErrorsWithoutTheNeededData) {
   auto sim = sim::simulate(staticThenDrive(40.0, 0.0, false));
   ASSERT_TRUE(sim.ok());
-  AlignmentOptions opt;  // motion: never moves
+  AlignmentOptions opt;  // heading from the track: never moves
+  opt.method = AlignmentOptions::Method::kTrack;
   auto a = align(sim.value().imu_measured, sim.value().gnss, opt);
   ASSERT_FALSE(a.ok());
   EXPECT_NE(a.error().message.find("never exceeds"), std::string::npos);

@@ -34,9 +34,16 @@ bool canGyrocompass(double gyro_bias_std, double arw, double duration, double la
                     double max_yaw_std = 0.0872664626);
 
 struct AlignmentOptions {
-  enum class Method { kStatic, kMotion };
+  // kStatic: levelling (and gyrocompassing, when asked) on the static start;
+  // kStatic without gyrocompassing and kMotion: heading by the Gaussian-sum yaw
+  // estimator (yaw_gsf.h), levelled on the static start when there is one;
+  // kTrack: body x along the GNSS track at the first epoch above min_speed.
+  enum class Method { kStatic, kMotion, kTrack };
   Method method = Method::kMotion;
-  double min_speed = 3.0;            // [m/s] GNSS speed for the heading in motion
+  double min_speed = 3.0;            // [m/s] kTrack: GNSS speed for the heading
+  int gsf_models = 8;                // yaw hypotheses of the Gaussian-sum estimator
+  double gsf_yaw_std = 0.08726646259971647;  // [rad] (5 deg) heading std at which the estimators start
+  int gsf_min_updates = 5;           // GNSS velocity updates before a converged heading is trusted
   double max_static_speed = 0.2;     // [m/s] GNSS speed below which the vehicle counts as static
   double max_static_duration = 60.0;  // [s] of the static start used for levelling
   bool gyrocompass = false;          // static: yaw by gyrocompassing (else from motion)
@@ -49,6 +56,10 @@ struct AlignmentResult {
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  // [rad/s], when estimated
   double static_duration = 0.0;         // [s] used for levelling (0 = none)
   std::string method;                   // what was done, for the summary
+  // 1-sigma of the heading when the method estimated it (Gaussian-sum estimator);
+  // heading_converged false: the log never showed it (the std is then wide).
+  std::optional<double> yaw_std;
+  bool heading_converged = true;
 };
 
 // Aligns from the IMU log (body axes) and the GNSS epochs (at the antenna).

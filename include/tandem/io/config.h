@@ -45,7 +45,7 @@ struct InitialConfig {
   Eigen::Vector3d pos_std_n = Eigen::Vector3d(1.0, 1.0, 2.0);   // [m]
   Eigen::Vector3d vel_std_n = Eigen::Vector3d(0.1, 0.1, 0.1);   // [m/s]
   Eigen::Vector3d rpy_std = Eigen::Vector3d(0.5, 0.5, 2.0) * 0.017453292519943295;  // [rad]
-  std::string align = "none";             // none | static | motion
+  std::string align = "none";             // none | static | motion | track (none without rpy = motion)
   // Initial sensor-error estimates (e.g. from `tandem calib`), SI.
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();    // [rad/s]
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();   // [m/s^2]

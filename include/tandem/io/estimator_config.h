@@ -6,10 +6,12 @@
 //     gate_reopen_after: 5        # consecutive rejected epochs before the gate re-opens
 //     float_std_factor: 3.0       # RTKLIB Q=2 std multiplier
 //     single_std_factor: 10.0     # RTKLIB Q=3..6 std multiplier
-//     align_min_speed_m_s: 3.0    # initial.align: motion — GNSS speed for the heading
+//     align_min_speed_m_s: 3.0    # initial.align: track — GNSS speed for the heading
 //     align_static_speed_m_s: 0.2 # GNSS speed below which the start counts as static
 //     align_max_static_s: 60      # longest static start used for levelling
 //     gyrocompass: false          # initial.align: static — heading by gyrocompassing
+//     gsf_models: 8               # initial.align: motion — yaw hypotheses of the Gaussian-sum estimator
+//     gsf_yaw_std_deg: 5          #   its heading std at which the estimators start
 //     nhc: false                  # non-holonomic constraint (no lateral/vertical body velocity)
 //     nhc_std_m_s: 0.1            # its 1-sigma: one for both, or [lateral, vertical]
 //     nhc_rate_hz: 10             # how often it is applied
@@ -40,6 +42,8 @@ struct EkfConfig {
   double align_static_speed = 0.2;      // [m/s]
   double align_max_static = 60.0;       // [s]
   bool gyrocompass = false;
+  int gsf_models = 8;
+  double gsf_yaw_std = 5.0 * 0.017453292519943295;  // [rad]
   bool nhc = false;
   Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);  // lateral, vertical [m/s]
   Eigen::Vector3d nhc_p_b_c_b = Eigen::Vector3d::Zero();      // constraint point from the IMU, body [m]

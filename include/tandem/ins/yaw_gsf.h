@@ -1,0 +1,74 @@
+#pragma once
+// Gaussian-sum yaw estimator: heading from the data alone, with no assumption
+// on how the IMU points relative to the direction of travel.
+//
+// A bank of N small EKFs, one per yaw hypothesis spread over the circle
+// (model k starts at yaw -pi + (k + 1/2) 2 pi / N with std pi / N). Each model
+// carries its own attitude q_n_b (gyro-propagated, with a slow tilt correction
+// towards the GNSS-derived specific force) and a 3-state EKF x = [v_N, v_E, yaw]:
+//   predict (per IMU sample):  v_NE += (C_n_b dv_b)_NE,
+//                              F = [1 0 -dv_E; 0 1 dv_N; 0 0 1], Q = diag(q_v, q_v, q_yaw) dt
+//   update (per GNSS epoch):   z = v_NE at the antenna, H = [I_2 0],
+//                              h = v_NE + (C_n_b (w_ib_b x l_b))_NE.
+// Each model's weight is multiplied by its innovation likelihood N(y; 0, S);
+// the composite yaw is the weighted circular mean and its variance
+// sum_k w_k (P_yaw,k + (yaw_k - yaw)^2) (Alspach & Sorenson 1972, the Gaussian
+// sum filter; the bank-of-yaw-EKFs layout follows the EKF-GSF yaw estimator of
+// PX4/ArduPilot, P. Riseborough 2020). Cost: N x (quaternion update + 3x3
+// covariance) per IMU sample, N x (2x2 inverse) per GNSS epoch; docs/ekf.md.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "tandem/imu/imu_sample.h"
+
+namespace tandem::ins {
+
+struct YawGsfOptions {
+  int models = 8;
+  double tilt_gain = 0.1;          // [1/s] tilt correction towards the GNSS-derived specific force
+  double accel_psd = 0.05;         // [m^2/s^3] each model's velocity process noise (tilt, vibration)
+  double yaw_psd = 1e-4;           // [rad^2/s] each model's yaw random walk (gyro bias)
+  double min_vel_std = 0.1;        // [m/s] floor on the GNSS velocity std
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  // [rad/s] removed from every increment
+  Eigen::Vector3d p_b_a_b = Eigen::Vector3d::Zero();    // lever arm, antenna rel. to IMU, body [m]
+  double lat = 0.0;                // [rad] for the Earth rate
+};
+
+class YawGsf {
+ public:
+  // q_level: the start attitude with yaw 0 (levelled); v_ne0: the start horizontal velocity.
+  YawGsf(const YawGsfOptions& options, const Eigen::Quaterniond& q_level, const Eigen::Vector2d& v_ne0);
+
+  // One IMU increment (body axes, not yet bias-compensated).
+  void predict(const imu::ImuSample& sample);
+  // Navigation-frame acceleration of the vehicle used by the tilt correction
+  // until the next call (from differenced GNSS velocities; zero = none known).
+  void setAcceleration(const Eigen::Vector3d& a_n) { a_n_ = a_n; }
+  // GNSS horizontal velocity at the antenna with its 1-sigma [m/s].
+  void update(const Eigen::Vector2d& v_ne, double vel_std);
+
+  double yaw() const;          // composite [rad], (-pi, pi]
+  double yawVariance() const;  // composite [rad^2]
+  // The heaviest model's attitude rotated about the vertical to the composite yaw.
+  Eigen::Quaterniond attitude() const;
+  int updates() const { return updates_; }
+  const std::vector<double>& weights() const { return weights_; }
+
+ private:
+  struct Model {
+    Eigen::Quaterniond q_n_b;
+    Eigen::Vector2d v_ne;
+    Eigen::Matrix3d P;
+    double log_weight = 0.0;
+  };
+  YawGsfOptions options_;
+  std::vector<Model> models_;
+  std::vector<double> weights_;
+  Eigen::Vector3d g_n_;
+  Eigen::Vector3d a_n_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_ib_b_ = Eigen::Vector3d::Zero();  // low-passed body rate for the lever arm
+  int updates_ = 0;
+};
+
+}  // namespace tandem::ins

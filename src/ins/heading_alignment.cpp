@@ -1,0 +1,135 @@
+// Heading from the data alone: the Gaussian-sum yaw estimator (yaw_gsf.h) run
+// over the log from the end of the static start (or the log's start) until its
+// composite yaw std falls below options.gsf_yaw_std. The estimators then start
+// at that GNSS epoch with the composite yaw and its std, so the main filter
+// never runs linearized about a large heading error (docs/ekf.md#any-start).
+#include <cmath>
+#include <sstream>
+
+#include "alignment_detail.h"
+#include "tandem/core/rotation.h"
+#include "tandem/geodesy/earth.h"
+#include "tandem/imu/imu_conversion.h"
+#include "tandem/ins/yaw_gsf.h"
+
+namespace tandem::ins::detail {
+namespace {
+
+constexpr double kRadToDeg = 57.29577951308232;
+
+// 1-sigma of the horizontal GNSS velocity of epoch i: its own std, else
+// propagated from the position std of the differenced neighbours.
+double velocityStd(const std::vector<GnssEpoch>& gnss, std::size_t i) {
+  const GnssEpoch& e = gnss[i];
+  if (e.has_velocity) {
+    const double s = e.vel_std_n.head<2>().maxCoeff();
+    return s > 0.0 ? s : 0.3;
+  }
+  const double dt = secondsBetween(gnss[i - 1].t, gnss[i + 1].t);
+  const double pos_std = std::max(gnss[i - 1].pos_std_n.head<2>().maxCoeff(), gnss[i + 1].pos_std_n.head<2>().maxCoeff());
+  return pos_std > 0.0 ? std::sqrt(2.0) * pos_std / dt : 0.3;
+}
+
+// Level attitude (yaw 0) at the start: from the static levelling, or from the
+// mean specific force of the first second (in motion: tilted by the
+// acceleration, which the estimator's tilt correction then removes).
+Eigen::Quaterniond startLevel(const imu::ImuLog& log, Timestamp start, const Eigen::Vector2d& level, bool levelled) {
+  if (levelled) return quatFromEuler(Eigen::Vector3d(level.x(), level.y(), 0.0));
+  const MeanImu first = meanOver(log, start, start.plusSeconds(1.0));
+  const Eigen::Vector2d l = first.duration > 0.0 ? levelFromSpecificForce(first.f) : Eigen::Vector2d::Zero();
+  return quatFromEuler(Eigen::Vector3d(l.x(), l.y(), 0.0));
+}
+
+// Feeds the samples ending in (from, to] to the estimator (split at both ends).
+void propagate(YawGsf& gsf, const imu::ImuLog& log, std::size_t& next, Timestamp from, Timestamp to) {
+  while (next < log.size()) {
+    const imu::ImuSample& raw = log[next];
+    const Timestamp begin = raw.t.plusSeconds(-raw.dt);
+    if (begin >= to) break;
+    imu::ImuSample s = raw;
+    if (begin < from) {
+      if (raw.t <= from) {
+        ++next;
+        continue;
+      }
+      s = imu::splitSample(raw, from).second;
+    }
+    if (s.t > to) {
+      gsf.predict(imu::splitSample(s, to).first);
+      break;
+    }
+    gsf.predict(s);
+    ++next;
+  }
+}
+
+std::string degrees(double rad) {
+  std::ostringstream o;
+  o.precision(3);
+  o << rad * kRadToDeg;
+  return o.str();
+}
+
+}  // namespace
+
+Result<AlignmentResult> alignByYawGsf(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
+                                      const AlignmentOptions& options, Timestamp static_end,
+                                      const Eigen::Vector2d& level, bool levelled, AlignmentResult partial) {
+  // The first epoch after the static start with a velocity.
+  std::size_t k0 = 0;
+  while (k0 < gnss.size() && (gnss[k0].t < static_end || !gnssVelocity(gnss, k0))) ++k0;
+  if (k0 >= gnss.size()) return Error{"alignment: no GNSS epoch with a velocity (own or differenced) in the IMU log"};
+  const Eigen::Vector3d v0 = *gnssVelocity(gnss, k0);
+
+  YawGsfOptions o;
+  o.models = options.gsf_models;
+  o.gyro_bias = partial.gyro_bias;
+  o.p_b_a_b = options.p_b_a_b;
+  o.lat = gnss[k0].p_llh.x();
+  const Timestamp t0 = gnss[k0].t;
+  YawGsf gsf(o, startLevel(log, static_end, level, levelled), v0.head<2>());
+
+  // Snapshot at the first epoch: the start when the heading never converges.
+  AlignmentResult result = partial;
+  auto fill = [&](std::size_t k, const Eigen::Vector3d& v_ant) {
+    result.state.t = gnss[k].t;
+    result.state.q_n_b = gsf.attitude();
+    result.state.p_llh = geodesy::llhPlusNed(gnss[k].p_llh, -(result.state.q_n_b * options.p_b_a_b));
+    result.state.v_eb_n = v_ant;  // the lever-arm rate term is below the velocity std at the start
+    result.yaw_std = std::sqrt(gsf.yawVariance());
+  };
+  std::size_t next = 0;
+  propagate(gsf, log, next, static_end, t0);
+  fill(k0, v0);
+  result.heading_converged = false;
+
+  Timestamp t_prev = t0;
+  Eigen::Vector3d v_prev = v0;
+  for (std::size_t k = k0 + 1; k < gnss.size(); ++k) {
+    const auto v = gnssVelocity(gnss, k);
+    if (!v || gnss[k].t <= t_prev) continue;
+    if (gnss[k].t > log.back().t) break;
+    const double dt = secondsBetween(t_prev, gnss[k].t);
+    // The mean acceleration over the interval drives the tilt correction within it.
+    gsf.setAcceleration(dt <= 3.0 ? Eigen::Vector3d((*v - v_prev) / dt) : Eigen::Vector3d::Zero());
+    propagate(gsf, log, next, t_prev, gnss[k].t);
+    gsf.update(v->head<2>(), velocityStd(gnss, k));
+    t_prev = gnss[k].t;
+    v_prev = *v;
+    if (gsf.updates() >= options.gsf_min_updates && gsf.yawVariance() < options.gsf_yaw_std * options.gsf_yaw_std) {
+      fill(k, *v);
+      result.heading_converged = true;
+      result.method = (levelled ? "static levelling over " + std::to_string(partial.static_duration) + " s, " : std::string()) +
+                      "heading by the Gaussian-sum yaw estimator, converged at " + std::to_string(gnss[k].t.seconds()) +
+                      " s after " + std::to_string(secondsBetween(t0, gnss[k].t)) + " s (yaw std " +
+                      degrees(*result.yaw_std) + " deg)";
+      return result;
+    }
+  }
+  result.method = (levelled ? "static levelling over " + std::to_string(partial.static_duration) + " s, " : std::string()) +
+                  "heading NOT observed by the end of the log (no horizontal acceleration seen): started at " +
+                  std::to_string(result.state.t.seconds()) + " s with yaw std " + degrees(*result.yaw_std) + " deg";
+  return result;
+}
+
+}  // namespace tandem::ins::detail

@@ -1,0 +1,131 @@
+#include "tandem/ins/yaw_gsf.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tandem/core/rotation.h"
+#include "tandem/geodesy/earth.h"
+#include "tandem/geodesy/gravity.h"
+
+namespace tandem::ins {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double yawOf(const Eigen::Quaterniond& q) { return eulerFromQuat(q).z(); }
+
+}  // namespace
+
+YawGsf::YawGsf(const YawGsfOptions& options, const Eigen::Quaterniond& q_level, const Eigen::Vector2d& v_ne0)
+    : options_(options), g_n_(geodesy::normalGravityNed(options.lat, 0.0)) {
+  const int n = std::max(options_.models, 2);
+  const double spacing = 2.0 * kPi / n;
+  models_.resize(static_cast<std::size_t>(n));
+  weights_.assign(models_.size(), 1.0 / n);
+  for (int k = 0; k < n; ++k) {
+    Model& m = models_[static_cast<std::size_t>(k)];
+    const double yaw = -kPi + (k + 0.5) * spacing;
+    m.q_n_b = (quatExp(Eigen::Vector3d(0.0, 0.0, yaw)) * q_level).normalized();
+    m.v_ne = v_ne0;
+    m.P.setZero();
+    m.P(0, 0) = m.P(1, 1) = 0.5 * 0.5;
+    m.P(2, 2) = 0.25 * spacing * spacing;
+  }
+}
+
+void YawGsf::predict(const imu::ImuSample& s) {
+  if (!(s.dt > 0.0)) return;
+  const double dt = s.dt;
+  const Eigen::Vector3d dtheta = s.dtheta_b - options_.gyro_bias * dt;
+  // Low-passed rate (time constant 0.05 s) for the lever-arm velocity.
+  const double alpha = std::min(1.0, dt / 0.05);
+  w_ib_b_ += alpha * (dtheta / dt - w_ib_b_);
+  const Eigen::Quaterniond q_earth = quatExp(Eigen::Vector3d(-geodesy::earthRateNed(options_.lat) * dt));
+  const Eigen::Quaterniond q_body = quatExp(dtheta);
+  const Eigen::Vector3d f_pred = a_n_ - g_n_;
+  const Eigen::Vector3d f_pred_unit = f_pred.normalized();
+  const Eigen::Matrix3d Q = Eigen::Vector3d(options_.accel_psd * dt, options_.accel_psd * dt, options_.yaw_psd * dt)
+                                .asDiagonal();
+  for (Model& m : models_) {
+    const Eigen::Vector3d dv_n = m.q_n_b * s.dv_b;
+    // Covariance first (F at the prior yaw), then the state.
+    Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+    F(0, 2) = -dv_n.y();
+    F(1, 2) = dv_n.x();
+    m.P = F * m.P * F.transpose() + Q;
+    m.v_ne += dv_n.head<2>();
+    // Tilt correction: rotate the measured specific force (nav axes) towards the
+    // one the GNSS acceleration predicts, about a horizontal axis only.
+    Eigen::Vector3d correction = Eigen::Vector3d::Zero();
+    const double f_norm = dv_n.norm() / dt;
+    if (f_norm > 1e-6) {
+      correction = (dv_n / (f_norm * dt)).cross(f_pred_unit) * (options_.tilt_gain * dt);
+      correction.z() = 0.0;
+    }
+    m.q_n_b = (quatExp(correction) * q_earth * m.q_n_b * q_body).normalized();
+  }
+}
+
+void YawGsf::update(const Eigen::Vector2d& v_ne, double vel_std) {
+  const double sigma = std::max(vel_std, options_.min_vel_std);
+  const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * sigma * sigma;
+  const Eigen::Vector3d w_x_l = w_ib_b_.cross(options_.p_b_a_b);
+  double max_log = -1e300;
+  for (Model& m : models_) {
+    const Eigen::Vector2d h = m.v_ne + (m.q_n_b * w_x_l).head<2>();
+    const Eigen::Vector2d y = v_ne - h;
+    const Eigen::Matrix2d S = m.P.topLeftCorner<2, 2>() + R;
+    const Eigen::Matrix2d S_inv = S.inverse();
+    const Eigen::Matrix<double, 3, 2> K = m.P.leftCols<2>() * S_inv;
+    const Eigen::Vector3d dx = K * y;
+    m.v_ne += dx.head<2>();
+    m.q_n_b = (quatExp(Eigen::Vector3d(0.0, 0.0, dx.z())) * m.q_n_b).normalized();
+    Eigen::Matrix3d IKH = Eigen::Matrix3d::Identity();
+    IKH.leftCols<2>() -= K;
+    m.P = IKH * m.P * IKH.transpose() + K * R * K.transpose();  // Joseph form
+    m.log_weight += -0.5 * y.dot(S_inv * y) - 0.5 * std::log(S.determinant());
+    max_log = std::max(max_log, m.log_weight);
+  }
+  // Normalize in the log domain; a floor keeps every model alive (a weight of
+  // 1e-12 adds at most 1e-12 pi^2 rad^2 to the composite variance).
+  double sum = 0.0;
+  for (Model& m : models_) {
+    m.log_weight = std::max(m.log_weight - max_log, -27.6);
+    sum += std::exp(m.log_weight);
+  }
+  const double log_sum = std::log(sum);
+  for (std::size_t k = 0; k < models_.size(); ++k) {
+    models_[k].log_weight -= log_sum;
+    weights_[k] = std::exp(models_[k].log_weight);
+  }
+  ++updates_;
+}
+
+double YawGsf::yaw() const {
+  double s = 0.0, c = 0.0;
+  for (std::size_t k = 0; k < models_.size(); ++k) {
+    const double yaw = yawOf(models_[k].q_n_b);
+    s += weights_[k] * std::sin(yaw);
+    c += weights_[k] * std::cos(yaw);
+  }
+  return std::atan2(s, c);
+}
+
+double YawGsf::yawVariance() const {
+  const double mean = yaw();
+  double var = 0.0;
+  for (std::size_t k = 0; k < models_.size(); ++k) {
+    const double d = wrapPi(yawOf(models_[k].q_n_b) - mean);
+    var += weights_[k] * (models_[k].P(2, 2) + d * d);
+  }
+  return var;
+}
+
+Eigen::Quaterniond YawGsf::attitude() const {
+  const auto best = std::max_element(weights_.begin(), weights_.end()) - weights_.begin();
+  const Eigen::Quaterniond& q = models_[static_cast<std::size_t>(best)].q_n_b;
+  const double d = wrapPi(yaw() - yawOf(q));
+  return (quatExp(Eigen::Vector3d(0.0, 0.0, d)) * q).normalized();
+}
+
+}  // namespace tandem::ins
