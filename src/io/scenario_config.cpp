@@ -227,13 +227,33 @@ void readGnss(const YAML::Node& n, YamlFields& f, sim::GnssSimOptions& g) {
 
 void readVibration(const YAML::Node& n, YamlFields& f, sim::Scenario& s) {
   const std::string sec = "vibration";
-  if (!f.checkMap(n, sec, {"angular_deg", "angular_hz", "linear_m", "linear_hz"})) return;
+  if (!f.checkMap(n, sec, {"angular_deg", "angular_hz", "linear_m", "linear_hz", "speed_ref_m_s"})) {
+    return;
+  }
   sim::Vibration v;
   f.vector3(n, sec, "angular_deg", u::kDegToRad, Sign::kNonNegative, true, v.angular_amplitude);
   f.number(n, sec, "angular_hz", 1.0, Sign::kPositive, Need::kOptional, v.angular_frequency_hz);
   f.vector3(n, sec, "linear_m", 1.0, Sign::kNonNegative, true, v.linear_amplitude);
   f.number(n, sec, "linear_hz", 1.0, Sign::kPositive, Need::kOptional, v.linear_frequency_hz);
+  f.number(n, sec, "speed_ref_m_s", 1.0, Sign::kPositive, Need::kOptional, v.speed_ref);
   s.vibration = v;
+}
+
+// The IMU body frame in the vehicle frame (sim::ImuMounting); the lever arm is in IMU axes.
+void readMounting(const YAML::Node& n, YamlFields& f, sim::Scenario& s) {
+  const std::string sec = "mounting";
+  if (!f.checkMap(n, sec, {"rpy_deg", "yaw_sway_deg", "yaw_sway_period_s", "sway_speed_ref_m_s"})) {
+    return;
+  }
+  sim::ImuMounting m;
+  f.vector3(n, sec, "rpy_deg", u::kDegToRad, Sign::kAny, false, m.rpy);
+  f.number(n, sec, "yaw_sway_deg", u::kDegToRad, Sign::kNonNegative, Need::kOptional,
+           m.yaw_sway_amplitude);
+  const YAML::Node& const_map = n;
+  const Need period = const_map["yaw_sway_deg"].IsDefined() ? Need::kRequired : Need::kOptional;
+  f.number(n, sec, "yaw_sway_period_s", 1.0, Sign::kPositive, period, m.yaw_sway_period);
+  f.number(n, sec, "sway_speed_ref_m_s", 1.0, Sign::kPositive, Need::kOptional, m.sway_speed_ref);
+  s.mounting = m;
 }
 
 void readSegment(const YAML::Node& n, YamlFields& f, const std::string& sec, sim::Segment& g) {
@@ -302,8 +322,8 @@ void readSegments(const YAML::Node& list, YamlFields& f, const std::string& sec,
 }
 
 void readScenario(const YAML::Node& root, YamlFields& f, sim::Scenario& s, SegmentLines& lines) {
-  std::vector<std::string> keys = {"name",  "seed", "start_time_s", "initial",
-                                   "imu",   "gnss", "vibration",    "segments"};
+  std::vector<std::string> keys = {"name", "seed",      "start_time_s", "initial", "imu",
+                                   "gnss", "vibration", "mounting",     "segments"};
   // `kind: drive` (the default) is accepted; other kinds are calibration scenarios.
   if (root.IsMap() && root["kind"]) {
     keys.insert(keys.begin(), "kind");
@@ -327,6 +347,7 @@ void readScenario(const YAML::Node& root, YamlFields& f, sim::Scenario& s, Segme
   s.gnss.enabled = false;  // no section, no GNSS
   if (f.ok() && root["gnss"]) readGnss(root["gnss"], f, s.gnss);
   if (f.ok() && root["vibration"]) readVibration(root["vibration"], f, s);
+  if (f.ok() && root["mounting"]) readMounting(root["mounting"], f, s);
   if (f.ok() && !root["segments"]) f.fail(root, "missing required key 'segments' in the top level");
   if (f.ok()) readSegments(root["segments"], f, "segments", 0, s.segments, lines);
 }

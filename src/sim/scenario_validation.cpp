@@ -106,6 +106,29 @@ Status checkVibration(const Scenario& s) {
     return fail("linear vibration frequency must be positive, got " + num(v.linear_frequency_hz) +
                 " Hz");
   }
+  if (!std::isfinite(v.speed_ref) || v.speed_ref < 0.0) {
+    return fail("vibration reference speed must be >= 0, got " + num(v.speed_ref) + " m/s");
+  }
+  return Ok{};
+}
+
+Status checkMounting(const Scenario& s) {
+  if (!s.mounting) return Ok{};
+  const ImuMounting& m = *s.mounting;
+  if (!finite3(m.rpy)) return fail("IMU mounting angles are not finite");
+  if (!std::isfinite(m.yaw_sway_amplitude) || m.yaw_sway_amplitude < 0.0) {
+    return fail("IMU mounting yaw sway amplitude must be >= 0, got " +
+                num(units::radToDeg(m.yaw_sway_amplitude)) + " deg");
+  }
+  if (m.yaw_sway_amplitude > 0.0 &&
+      (!std::isfinite(m.yaw_sway_period) || m.yaw_sway_period <= 0.0)) {
+    return fail("IMU mounting yaw sway period must be positive, got " + num(m.yaw_sway_period) +
+                " s");
+  }
+  if (!std::isfinite(m.sway_speed_ref) || m.sway_speed_ref < 0.0) {
+    return fail("IMU mounting sway reference speed must be >= 0, got " + num(m.sway_speed_ref) +
+                " m/s");
+  }
   return Ok{};
 }
 
@@ -186,7 +209,7 @@ Status validateScenario(const Scenario& scenario, std::optional<std::size_t>* ba
   std::optional<std::size_t>& where = bad_segment ? *bad_segment : segment;
   where.reset();
   for (Status (*check)(const Scenario&) :
-       {checkInitial, checkVibration, checkImuErrors, checkGnss}) {
+       {checkInitial, checkVibration, checkMounting, checkImuErrors, checkGnss}) {
     Status status = check(scenario);
     if (!status) return status;
   }

@@ -44,9 +44,31 @@ Oscillation oscillation(const Eigen::Vector3d& amplitude, double frequency_hz, d
   return {(a * s).matrix(), (w * a * c).matrix(), (-w * w * a * s).matrix()};
 }
 
+// A speed envelope e = s / speed_ref and its first two time derivatives.
+struct Envelope {
+  double value;
+  double rate;
+  double accel;
+};
+
+// e(tau) x(tau) for an oscillation x: the product rule to the second derivative.
+Oscillation scaled(const Oscillation& x, const Envelope& e) {
+  return {e.value * x.value, e.rate * x.value + e.value * x.rate,
+          e.accel * x.value + 2.0 * e.rate * x.rate + e.value * x.accel};
+}
+
+bool swaying(const std::optional<ImuMounting>& m) {
+  return m && m->yaw_sway_amplitude != 0.0;
+}
+
 }  // namespace
 
-Trajectory::Trajectory(const Scenario& scenario) : vibration_(scenario.vibration) {
+Trajectory::Trajectory(const Scenario& scenario)
+    : vibration_(scenario.vibration), mounting_(scenario.mounting) {
+  if (mounting_) q_v_b0_ = quatFromEuler(mounting_->rpy);
+  // Vibration or sway that does not stop with the vehicle.
+  const bool always_moving = (vibration_ && vibration_->speed_ref <= 0.0) ||
+                             (swaying(mounting_) && mounting_->sway_speed_ref <= 0.0);
   TANDEM_ASSERT(!scenario.segments.empty(), "Trajectory: no segments (validate first)");
   double tau = 0.0;
   double speed = scenario.initial_speed;
@@ -78,7 +100,7 @@ Trajectory::Trajectory(const Scenario& scenario) : vibration_(scenario.vibration
         p.d_pitch = segment.target_pitch - pitch;
         break;
     }
-    p.constant = !vibration_ && p.speed0 == 0.0 && p.d_speed == 0.0 && p.d_yaw == 0.0 &&
+    p.constant = !always_moving && p.speed0 == 0.0 && p.d_speed == 0.0 && p.d_yaw == 0.0 &&
                  p.d_pitch == 0.0 && p.bank == 0.0;
     speed += p.d_speed;
     yaw += p.d_yaw;
@@ -100,8 +122,10 @@ std::size_t Trajectory::pieceIndex(double tau) const {
 bool Trajectory::isStationary(double tau) const { return pieces_[pieceIndex(tau)].constant; }
 
 double Trajectory::maxVibrationHz() const {
-  if (!vibration_) return 0.0;
-  return std::max(vibration_->angular_frequency_hz, vibration_->linear_frequency_hz);
+  double f = 0.0;
+  if (vibration_) f = std::max(vibration_->angular_frequency_hz, vibration_->linear_frequency_hz);
+  if (swaying(mounting_)) f = std::max(f, 1.0 / mounting_->yaw_sway_period);
+  return f;
 }
 
 Motion Trajectory::motionAt(double tau) const {
@@ -131,11 +155,21 @@ Motion Trajectory::motionAt(double tau) const {
   m.a_eb_n = speed_rate * dir + speed * dir_rate;
   m.rpy = Eigen::Vector3d(bank, path_pitch, path_yaw);
   m.rpy_rate = Eigen::Vector3d(bank_rate, path_pitch_rate, path_yaw_rate);
+  // s / s_ref and its derivatives (d^2 s / dtau^2 from the raised-cosine rate).
+  const double speed_accel = p.d_speed * 2.0 * kPi * std::sin(2.0 * kPi * u) / (p.length * p.length);
+  const auto envelope = [&](double speed_ref) {
+    return Envelope{speed / speed_ref, speed_rate / speed_ref, speed_accel / speed_ref};
+  };
   if (vibration_) {
-    const Oscillation angular =
+    Oscillation angular =
         oscillation(vibration_->angular_amplitude, vibration_->angular_frequency_hz, tau);
-    const Oscillation linear =
+    Oscillation linear =
         oscillation(vibration_->linear_amplitude, vibration_->linear_frequency_hz, tau);
+    if (vibration_->speed_ref > 0.0) {
+      const Envelope e = envelope(vibration_->speed_ref);
+      angular = scaled(angular, e);
+      linear = scaled(linear, e);
+    }
     m.rpy += angular.value;
     m.rpy_rate += angular.rate;
     m.v_eb_n += linear.rate;
@@ -147,7 +181,28 @@ Motion Trajectory::motionAt(double tau) const {
   const Eigen::Vector3d& d = m.rpy_rate;
   m.w_nb_b = Eigen::Vector3d(d.x() - d.z() * st, d.y() * cr + d.z() * sr * ct,
                              -d.y() * sr + d.z() * cr * ct);
+  if (!mounting_) return m;
+  // The IMU frame: R_n_b = R_n_v R_v_b, w_nb_b = R_b_v w_nv_v + R_v_b0^T [0, 0, psi_sway'].
+  double sway = 0.0, sway_rate = 0.0;
+  if (swaying(mounting_)) {
+    const double w = 2.0 * kPi / mounting_->yaw_sway_period;
+    const double a = mounting_->yaw_sway_amplitude;
+    Envelope e{1.0, 0.0, 0.0};
+    if (mounting_->sway_speed_ref > 0.0) e = envelope(mounting_->sway_speed_ref);
+    sway = a * e.value * std::sin(w * tau);
+    sway_rate = a * (e.rate * std::sin(w * tau) + e.value * w * std::cos(w * tau));
+  }
+  m.q_v_b = Eigen::Quaterniond(Eigen::AngleAxisd(sway, Eigen::Vector3d::UnitZ())) * q_v_b0_;
+  const Eigen::Matrix3d R_v_b = m.q_v_b->toRotationMatrix();
+  m.R_n_b = m.R_n_b * R_v_b;
+  m.w_nb_b = R_v_b.transpose() * m.w_nb_b +
+             q_v_b0_.conjugate() * Eigen::Vector3d(0.0, 0.0, sway_rate);
   return m;
+}
+
+Eigen::Quaterniond Trajectory::attitude(const Motion& m) {
+  if (!m.q_v_b) return quatFromEuler(m.rpy);
+  return (quatFromEuler(m.rpy) * *m.q_v_b).normalized();
 }
 
 SensorRates Trajectory::sensorRates(const Motion& m, const Eigen::Vector3d& p_llh) {

@@ -96,7 +96,7 @@ TruthSample TruthIntegrator::sample(Timestamp start) const {
   s.state.t = start.plusNanoseconds(now_ns_);
   s.state.p_llh = Eigen::Vector3d(p_llh_.x(), wrapPi(p_llh_.y()), p_llh_.z());
   s.state.v_eb_n = m.v_eb_n;
-  s.state.q_n_b = quatFromEuler(m.rpy);
+  s.state.q_n_b = Trajectory::attitude(m);
   s.w_ib_b = r.w_ib_b;
   s.f_ib_b = r.f_ib_b;
   return s;

@@ -174,5 +174,52 @@ TEST(Increments, MatchAFinerIndependentIntegrationWithVibration) {
   EXPECT_LT(d.position, 1e-11);
 }
 
+// The IMU mounted at a constant ZYX rotation from the vehicle frame: the
+// increments are those of the IMU frame, still exact.
+TEST(Increments, MatchAFinerIndependentIntegrationWithAMountedImu) {
+  Scenario s = scenarioAt(48.1, 11.6, 520.0, 35.0);
+  s.name = "mounted_drive";
+  s.segments = {staticFor(1.5), accelerateTo(14, 4), turn(degToRad(90), 4, degToRad(3)),
+                climbTo(degToRad(3), 3), turn(degToRad(-135), 5, degToRad(-4)), stop(4)};
+  ImuMounting mounting;
+  mounting.rpy = Eigen::Vector3d(degToRad(4), degToRad(-7), degToRad(90));
+  s.mounting = mounting;
+  // Measured: 8e-18 rad, 1.1e-16 m/s, 1.2e-10 m (one ulp of the longitude, 0.2 rad, here).
+  const MaxDifference d = compareWithReference(s, 64);
+  EXPECT_LT(d.dtheta, 1e-14);
+  EXPECT_LT(d.dv, 1e-13);
+  EXPECT_LT(d.position, 5e-10);
+}
+
+// A handheld device: a yaw sway about the vehicle's vertical on top of the
+// mounting, and a step vibration, both scaled with the walking speed.
+TEST(Increments, MatchAFinerIndependentIntegrationWithASwayingImu) {
+  Scenario s = scenarioAt(30.5, 114.3, 20.0, -60.0);
+  s.name = "swaying_walk";
+  s.imu_rate_hz = 100.0;
+  s.segments = {staticFor(1.0), accelerateTo(1.3, 2), turn(degToRad(90), 2.5),
+                cruise(3), turn(degToRad(-90), 2), stop(2), staticFor(0.5)};
+  ImuMounting mounting;
+  mounting.rpy = Eigen::Vector3d(degToRad(-10), degToRad(25), degToRad(30));
+  mounting.yaw_sway_amplitude = degToRad(10);
+  mounting.yaw_sway_period = 4.0;
+  mounting.sway_speed_ref = 1.3;
+  s.mounting = mounting;
+  Vibration v;
+  v.angular_amplitude = Eigen::Vector3d(2.0, 1.0, 2.0) * units::kDegToRad;
+  v.angular_frequency_hz = 2.0;
+  v.linear_amplitude = Eigen::Vector3d(0.0, 0.0, 0.03);
+  v.linear_frequency_hz = 2.0;
+  v.speed_ref = 1.3;
+  s.vibration = v;
+  // ~10 simulator sub-steps per interval against the reference's 256; the
+  // increments are ~4e-3 rad and ~0.1 m/s. Measured: 4.0e-14 rad (1e-11
+  // relative), 3.2e-13 m/s (3e-12 relative), 1.9e-13 m.
+  const MaxDifference d = compareWithReference(s, 256);
+  EXPECT_LT(d.dtheta, 1e-13);
+  EXPECT_LT(d.dv, 1e-12);
+  EXPECT_LT(d.position, 1e-11);
+}
+
 }  // namespace
 }  // namespace tandem::sim

@@ -45,6 +45,19 @@ Scenario drive(bool vibration) {
   return s;
 }
 
+// drive(true) with a mounted, swaying IMU and the vibration scaled with the speed.
+Scenario mountedDrive() {
+  Scenario s = drive(true);
+  s.vibration->speed_ref = 15.0;
+  ImuMounting m;
+  m.rpy = Eigen::Vector3d(degToRad(20), degToRad(-35), degToRad(135));
+  m.yaw_sway_amplitude = degToRad(15);
+  m.yaw_sway_period = 3.0;
+  m.sway_speed_ref = 10.0;
+  s.mounting = m;
+  return s;
+}
+
 TEST(Trajectory, ControlsReachTheirSegmentTargets) {
   const Trajectory t(drive(false));
   EXPECT_DOUBLE_EQ(t.duration(), 28.0);
@@ -164,6 +177,31 @@ TEST(Trajectory, SensedRatesAgreeWithAnEcefDerivationUnderVibration) {
   // Third derivatives A (2 pi f)^3 ~ 300 rad/s^3 and A (2 pi f)^4 ~ 1e4 m/s^4:
   // a 10 us step keeps the truncation at 5e-9 rad/s and 2e-7 m/s^2.
   checkAgainstEcef(drive(true), {10000, 2e-4, 2e-8, 5e-7});
+}
+
+TEST(Trajectory, SensedRatesAgreeWithAnEcefDerivationWithAMountedSwayingImu) {
+  checkAgainstEcef(mountedDrive(), {10000, 2e-4, 2e-8, 5e-7});
+}
+
+// R_n_b = R_n_v Rz(sway) R_v_b0, and nothing moves while the vehicle stands
+// when the sway and the vibration scale with the speed.
+TEST(Trajectory, MountingComposesWithTheVehicleAttitude) {
+  const Scenario s = mountedDrive();
+  const Trajectory t(s);
+  const Eigen::Matrix3d R_v_b0 = dcmFromEuler(s.mounting->rpy);
+  for (double tau : {0.5, 3.3, 7.9, 15.2}) {
+    const Motion m = t.motionAt(tau);
+    const Eigen::Matrix3d R_n_v = dcmFromEuler(m.rpy);
+    const Eigen::Matrix3d R_v_b = R_n_v.transpose() * m.R_n_b;
+    // The sway is about the vehicle's z axis only: R_v_b R_v_b0^T is a pure yaw.
+    const Eigen::Matrix3d sway = R_v_b * R_v_b0.transpose();
+    EXPECT_NEAR(sway(2, 2), 1.0, 1e-15) << tau;
+    EXPECT_LT((Trajectory::attitude(m).toRotationMatrix() - m.R_n_b).norm(), 1e-15) << tau;
+  }
+  EXPECT_TRUE(t.isStationary(0.5));  // the static first second
+  const Motion a = t.motionAt(0.2), b = t.motionAt(0.9);
+  EXPECT_EQ(a.R_n_b, b.R_n_b);
+  EXPECT_EQ(a.w_nb_b, Eigen::Vector3d::Zero());
 }
 
 }  // namespace

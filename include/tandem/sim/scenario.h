@@ -33,19 +33,35 @@ struct Segment {
 };
 
 // Optional vibration superimposed on the motion: angular (roll/pitch/yaw
-// oscillation -> coning) and linear (body-axis oscillation -> sculling).
+// oscillation -> coning) and linear (N, E, D position oscillation -> sculling).
 struct Vibration {
   Eigen::Vector3d angular_amplitude = Eigen::Vector3d::Zero();  // roll, pitch, yaw [rad]
   double angular_frequency_hz = 0.0;
   Eigen::Vector3d linear_amplitude = Eigen::Vector3d::Zero();  // N, E, D position [m]
   double linear_frequency_hz = 0.0;
+  // > 0: the amplitudes above are those at this speed and scale with s(tau) / speed_ref
+  // (a gait: no steps while standing); 0: constant amplitudes [m/s].
+  double speed_ref = 0.0;
+};
+
+// Optional IMU mounting: the IMU body frame b (the frame of the truth attitude,
+// of the IMU increments and of the lever arm) relative to the vehicle frame v
+// (FRD, x along the path: the b of an unmounted scenario):
+//   R_v_b(tau) = Rz(psi_sway(tau)) R_v_b0,  R_v_b0 = Rz(yaw) Ry(pitch) Rx(roll) of `rpy`,
+//   psi_sway(tau) = A e(tau) sin(2 pi tau / T),  e = 1, or s(tau) / sway_speed_ref if that is > 0,
+// so w_vb_b = R_v_b0^T [0, 0, psi_sway']: a handheld device swaying about the vertical.
+struct ImuMounting {
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();  // ZYX angles of R_v_b0 [rad]
+  double yaw_sway_amplitude = 0.0;                // A [rad]
+  double yaw_sway_period = 0.0;                   // T [s] (> 0 when A > 0)
+  double sway_speed_ref = 0.0;                    // [m/s], 0: A e = A always
 };
 
 struct GnssSimOptions {
   bool enabled = true;
   double rate_hz = 1.0;
   Eigen::Vector3d p_b_a_b =
-      Eigen::Vector3d::Zero();  // lever arm, antenna rel. to IMU, body FRD [m]
+      Eigen::Vector3d::Zero();  // lever arm, antenna rel. to IMU, IMU body axes b [m]
   Eigen::Vector3d pos_std_n = Eigen::Vector3d(0.02, 0.02, 0.05);  // [m]
   bool with_velocity = true;
   Eigen::Vector3d vel_std_n = Eigen::Vector3d(0.01, 0.01, 0.02);  // [m/s]
@@ -64,6 +80,8 @@ struct Scenario {
   double imu_rate_hz = 200.0;
   std::vector<Segment> segments;
   std::optional<Vibration> vibration;
+  // Absent: the IMU frame is the vehicle frame (bit-identical to a scenario without it).
+  std::optional<ImuMounting> mounting;
   // Sensor errors; absent = noise-free, exact increments.
   std::optional<imu::ImuErrorModel> imu_errors;
   std::optional<imu::ImuGrade> imu_grade;  // the preset the errors came from, if any
