@@ -121,7 +121,7 @@ void expectError(const std::string& name, const std::string& from, const std::st
 TEST(ScenarioConfig, ErrorsNameFileLineAndWhatWasExpected) {
   expectError("unknown_top.yaml", "seed: 42", "seed: 42\nsed: 3",
               ":3: unknown key 'sed' in the top level (expected one of: name, seed, start_time_s, "
-              "initial, imu, gnss, vibration, segments)");
+              "initial, imu, gnss, vibration, mounting, segments)");
   expectError("unknown_imu.yaml", "  grade: tactical", "  grade: tactical\n  arw: 0.1",
               ":8: unknown key 'arw' in 'imu' (expected one of: rate_hz, grade, arw_deg_sqrt_h");
   expectError("unknown_segment_key.yaml", "{type: static, duration_s: 60}",
@@ -169,6 +169,38 @@ TEST(ScenarioConfig, ErrorsNameFileLineAndWhatWasExpected) {
   expectError("moving_static.yaml", "  - {type: stop, duration_s: 8}\n",
               "  - {type: static, duration_s: 8}\n",
               ":22: segment 8 (static): the vehicle is moving at 15 m/s");
+}
+
+// The mounting block and the speed-scaled vibration: degrees to radians, the
+// sway period required with a sway, unknown keys refused.
+TEST(ScenarioConfig, MountingAndSpeedScaledVibration) {
+  std::string text = kGood;
+  const std::string vibration = "linear_hz: 15}";
+  text.replace(text.find(vibration), vibration.size(),
+               "linear_hz: 15, speed_ref_m_s: 1.3}\n"
+               "mounting: {rpy_deg: [1, -2, 90], yaw_sway_deg: 10, yaw_sway_period_s: 12,\n"
+               "           sway_speed_ref_m_s: 1.4}");
+  const Result<sim::Scenario> r = loadScenario(writeTemp("mounted.yaml", text));
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const sim::Scenario& s = r.value();
+  ASSERT_TRUE(s.mounting.has_value());
+  EXPECT_EQ(s.mounting->rpy, Eigen::Vector3d(1.0, -2.0, 90.0) * u::kDegToRad);
+  EXPECT_DOUBLE_EQ(s.mounting->yaw_sway_amplitude, 10.0 * u::kDegToRad);
+  EXPECT_EQ(s.mounting->yaw_sway_period, 12.0);
+  EXPECT_EQ(s.mounting->sway_speed_ref, 1.4);
+  EXPECT_EQ(s.vibration->speed_ref, 1.3);
+  EXPECT_FALSE(loadScenario(writeTemp("plain.yaml", kGood)).value().mounting.has_value());
+
+  expectError("sway_without_period.yaml", "linear_hz: 15}",
+              "linear_hz: 15}\nmounting: {yaw_sway_deg: 10}",
+              ":14: missing required key 'yaw_sway_period_s' in 'mounting'");
+  expectError("unknown_mounting_key.yaml", "linear_hz: 15}",
+              "linear_hz: 15}\nmounting: {rpy: [0, 0, 90]}",
+              ":14: unknown key 'rpy' in 'mounting' (expected one of: rpy_deg, yaw_sway_deg, "
+              "yaw_sway_period_s, sway_speed_ref_m_s)");
+  expectError("negative_sway.yaml", "linear_hz: 15}",
+              "linear_hz: 15}\nmounting: {yaw_sway_deg: -3, yaw_sway_period_s: 5}",
+              ":14: mounting.yaw_sway_deg: expected a value >= 0");
 }
 
 TEST(ScenarioConfig, MissingFile) {

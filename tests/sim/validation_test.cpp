@@ -69,6 +69,29 @@ TEST(Validation, BadScenariosAreRefusedWithTheReason) {
       "angular vibration frequency");
   expectRejected(
       [](Scenario& s) {
+        Vibration v;
+        v.speed_ref = -1.0;
+        s.vibration = v;
+      },
+      "vibration reference speed");
+  expectRejected([](Scenario& s) { s.mounting = ImuMounting{Eigen::Vector3d(0, std::nan(""), 0)}; },
+                 "mounting angles");
+  expectRejected(
+      [](Scenario& s) {
+        ImuMounting m;
+        m.yaw_sway_amplitude = 0.1;
+        s.mounting = m;
+      },
+      "sway period");
+  expectRejected(
+      [](Scenario& s) {
+        ImuMounting m;
+        m.yaw_sway_amplitude = -0.1;
+        s.mounting = m;
+      },
+      "sway amplitude");
+  expectRejected(
+      [](Scenario& s) {
         imu::ImuErrorModel m;
         m.gm_corr_time = 0.0;
         s.imu_errors = m;
