@@ -27,7 +27,7 @@ gnss:
   # bridging worse (ekf 30 s outages: 15.5 m with, 14.7 m without; see out/ekf_innovations.csv).
   use_velocity: false
 initial:
-  align: motion                  # roll/pitch by leveling on the static start, yaw from GNSS velocity
+  align: motion                  # roll/pitch by levelling on the static start, heading by the Gaussian-sum yaw estimator
   pos_std_m: [0.05, 0.05, 0.1]
   vel_std_m_s: [0.05, 0.05, 0.05]
   rpy_std_deg: [2.0, 2.0, 10.0]

@@ -99,8 +99,6 @@ void runFrom(const sim::SimOutput& o, imu::ImuGrade grade, bool true_start, Trac
   runFilter(o.imu_measured, o.gnss, filter, track);
 }
 
-const char* gradeName(imu::ImuGrade g) { return g == imu::ImuGrade::kConsumer ? "consumer" : "automotive"; }
-
 double meanOf(const std::vector<double>& v) {
   double s = 0.0;
   for (double x : v) s += x;
@@ -122,7 +120,7 @@ TEST(AnyStart, TwelveHeadingsConvergeAndStayConsistent) {
       std::printf("%s yaw %7.1f: aligned at %5.1f s, converged (|dyaw| < 3 sigma, sigma < 2 deg) at %6.1f s, "
                   "max horizontal error after %6.2f m (true start %6.2f m), yaw inside 3 sigma %.4f, mean NEES %5.2f "
                   "(true start %5.2f)\n",
-                  gradeName(grade), yaw_deg, align_at, any.converged_at, any.max_error_after,
+                  imu::gradeName(grade), yaw_deg, align_at, any.converged_at, any.max_error_after,
                   truth.max_error_after, any.yawInside(), meanOf(any.nees), meanOf(truth.nees));
       EXPECT_GT(any.yawInside(), 0.99) << yaw_deg;
       EXPECT_GE(any.converged_at, 0.0) << yaw_deg;
@@ -146,7 +144,7 @@ TEST(AnyStart, TwelveHeadingsConvergeAndStayConsistent) {
     };
     std::printf("%s: worst convergence %.1f s; mean NEES after %.0f s: %.2f (true start %.2f), %.0f %% (true "
                 "start %.0f %%) of %zu check times inside [%.2f, %.2f]\n",
-                gradeName(grade), worst_converge, kCheckFrom, meanOf(nees_sum), meanOf(nees_true_sum),
+                imu::gradeName(grade), worst_converge, kCheckFrom, meanOf(nees_sum), meanOf(nees_true_sum),
                 100 * inside(nees_sum), 100 * inside(nees_true_sum), nees_sum.size(), lo, hi);
     EXPECT_GT(inside(nees_sum), inside(nees_true_sum) - 0.1);
     EXPECT_GT(inside(nees_sum), 0.8);
