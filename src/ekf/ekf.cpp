@@ -105,21 +105,10 @@ UpdateResult Ekf::updateNonHolonomic() {
 }
 
 UpdateResult Ekf::updateStatic() {
-  const double window = std::max(detector_.windowDuration(), 1e-3);
-  const double zaru_std = options_.zaru_std > 0.0 ? options_.zaru_std : options_.noise.arw.maxCoeff() / std::sqrt(window);
-  // Zero velocity and zero rate as ONE 6-dim update (uncorrelated R: the same posterior as two sequential
-  // ones to first order): one result, one correction and one covariance for the RTS pass to record.
-  const Measurement zv = zeroVelocityMeasurement(nominal_.nav, options_.zupt_std);
-  const Measurement zr = zeroRateMeasurement(nominal_.nav, detector_.meanRate(), zaru_std);
-  Measurement m;
-  m.z.resize(6);
-  m.z << zv.z, zr.z;
-  m.H.setZero(6, kStateDim);
-  m.H.topRows<3>() = zv.H;
-  m.H.bottomRows<3>() = zr.H;
-  m.R.setZero(6, 6);
-  m.R.topLeftCorner<3, 3>() = zv.R;
-  m.R.bottomRightCorner<3, 3>() = zr.R;
+  // Zero velocity and zero rate as ONE 6-dim update: one result, one correction and one covariance for
+  // the RTS pass to record.
+  const double zaru_std = zeroRateStd(options_.zaru_std, options_.noise, detector_.windowDuration());
+  const Measurement m = staticMeasurement(nominal_.nav, detector_.meanRate(), options_.zupt_std, zaru_std);
   const UpdateResult r = applyMeasurement(m, false);
   if (r.accepted) {
     ++stats_.zupt_updates;

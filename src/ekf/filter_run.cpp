@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "tandem/imu/imu_conversion.h"
 
@@ -47,9 +48,8 @@ FilterRunSummary runFilter(const imu::ImuLog& log, const std::vector<GnssEpoch>&
   const std::int64_t nhc_period_ns =
       ekf.options().nhc ? std::llround(1e9 / ekf.options().nhc_rate_hz) : 0;
   Timestamp next_nhc = t0.plusNanoseconds(nhc_period_ns);
-  const std::int64_t zupt_period_ns =
-      ekf.options().zupt ? std::llround(1e9 / ekf.options().zupt_rate_hz) : 0;
-  Timestamp next_zupt = t0;
+  std::optional<ins::StaticUpdateClock> zupt_clock;  // the smoother's ChainGraph keeps the same clock
+  if (ekf.options().zupt) zupt_clock.emplace(ekf.options().zupt_rate_hz, t0);
 
   for (; index < log.size(); ++index) {
     const imu::ImuSample& sample = log[index];
@@ -71,12 +71,11 @@ FilterRunSummary runFilter(const imu::ImuLog& log, const std::vector<GnssEpoch>&
       if (!update(*next++)) return finish();
     }
     if (!consumed && !step(rest)) return finish();
-    if (zupt_period_ns > 0 && ekf.time() >= next_zupt && ekf.isStatic()) {
+    if (zupt_clock && zupt_clock->due(ekf.time(), ekf.isStatic())) {
       observer.onBeforeUpdate(ekf);
       const UpdateResult r = ekf.updateStatic();
       if (broken("ZUPT/ZARU update")) return finish();
       observer.onUpdate(ekf, r);
-      next_zupt = ekf.time().plusNanoseconds(zupt_period_ns);
     }
     if (nhc_period_ns > 0 && ekf.time() >= next_nhc) {
       observer.onBeforeUpdate(ekf);

@@ -1,5 +1,8 @@
 #include "tandem/ekf/gnss_measurement.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "tandem/core/rotation.h"
 #include "tandem/geodesy/earth.h"
 
@@ -80,6 +83,27 @@ Measurement zeroRateMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib
   m.R.setZero(3, 3);
   m.R.diagonal().setConstant(std * std);
   return m;
+}
+
+Measurement staticMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b, double zupt_std,
+                              double zaru_std) {
+  const Measurement zv = zeroVelocityMeasurement(nav, zupt_std);
+  const Measurement zr = zeroRateMeasurement(nav, w_ib_b, zaru_std);
+  Measurement m;
+  m.z.resize(6);
+  m.z << zv.z, zr.z;
+  m.H.setZero(6, kStateDim);
+  m.H.topRows<3>() = zv.H;
+  m.H.bottomRows<3>() = zr.H;
+  m.R.setZero(6, 6);
+  m.R.topLeftCorner<3, 3>() = zv.R;
+  m.R.bottomRightCorner<3, 3>() = zr.R;
+  return m;
+}
+
+double zeroRateStd(double configured, const imu::ImuNoise& noise, double window_s) {
+  if (configured > 0.0) return configured;
+  return noise.arw.maxCoeff() / std::sqrt(std::max(window_s, 1e-3));
 }
 
 }  // namespace tandem::ekf

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "tandem/core/assert.h"
+
 namespace tandem::ins {
 
 void StaticDetector::add(const imu::ImuSample& sample) {
@@ -39,6 +41,17 @@ bool StaticDetector::isStatic() const {
   f_var /= duration_;
   return w_var.maxCoeff() <= options_.gyro_std * options_.gyro_std &&
          f_var.maxCoeff() <= options_.accel_std * options_.accel_std;
+}
+
+StaticUpdateClock::StaticUpdateClock(double rate_hz, Timestamp t0)
+    : period_ns_(std::llround(1e9 / rate_hz)), next_(t0) {
+  TANDEM_ASSERT(rate_hz > 0.0, "StaticUpdateClock: the rate must be positive");
+}
+
+bool StaticUpdateClock::due(Timestamp t, bool is_static) {
+  if (t < next_ || !is_static) return false;
+  next_ = t.plusNanoseconds(period_ns_);
+  return true;
 }
 
 }  // namespace tandem::ins

@@ -10,7 +10,39 @@
 #include <string>
 #include <vector>
 
+#include "tandem/core/perturbation.h"
+#include "tandem/factors/nav_block.h"
+#include "tandem/geodesy/earth.h"
+
 namespace tandem::testing {
+
+// A sensor state away from zero: gyro and accelerometer biases and scale factors.
+inline preint::SensorVector someSensors() {
+  preint::SensorVector s;
+  s << 2e-4, -1e-4, 3e-4, 0.02, -0.015, 0.01, 500e-6, -300e-6, 200e-6, -400e-6, 250e-6, 600e-6;
+  return s;
+}
+
+// One node's parameter blocks.
+struct Node {
+  double nav[factors::kNavAmbient];
+  preint::SensorVector s;
+};
+
+inline Node nodeFrom(const NavState& x, const preint::SensorVector& s) {
+  Node n;
+  factors::navToBlock(x, n.nav);
+  n.s = s;
+  return n;
+}
+
+// A state k times (3, -2, 1) m, (0.3, -0.2, 0.1) m/s and (0.02, -0.01, 0.05) rad away from x.
+inline NavState perturbed(NavState x, double k) {
+  x.p_llh = geodesy::llhPlusNed(x.p_llh, k * Eigen::Vector3d(3.0, -2.0, 1.0));
+  x.v_eb_n += k * Eigen::Vector3d(0.3, -0.2, 0.1);
+  x.q_n_b = attitudePlus(x.q_n_b, Eigen::Vector3d(k * Eigen::Vector3d(0.02, -0.01, 0.05)));
+  return x;
+}
 
 inline double checkGradients(const ceres::CostFunction& cost,
                              const std::vector<const ceres::Manifold*>& manifolds,

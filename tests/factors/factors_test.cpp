@@ -28,31 +28,10 @@ namespace {
 
 using testing::agileDrive;
 using testing::checkGradients;
-
-preint::SensorVector someSensors() {
-  preint::SensorVector s;
-  s << 2e-4, -1e-4, 3e-4, 0.02, -0.015, 0.01, 500e-6, -300e-6, 200e-6, -400e-6, 250e-6, 600e-6;
-  return s;
-}
-
-struct Node {
-  double nav[kNavAmbient];
-  preint::SensorVector s;
-};
-
-Node nodeFrom(const NavState& x, const preint::SensorVector& s) {
-  Node n;
-  navToBlock(x, n.nav);
-  n.s = s;
-  return n;
-}
-
-NavState perturbed(NavState x, double k) {
-  x.p_llh = geodesy::llhPlusNed(x.p_llh, k * Eigen::Vector3d(3.0, -2.0, 1.0));
-  x.v_eb_n += k * Eigen::Vector3d(0.3, -0.2, 0.1);
-  x.q_n_b = attitudePlus(x.q_n_b, Eigen::Vector3d(k * Eigen::Vector3d(0.02, -0.01, 0.05)));
-  return x;
-}
+using testing::Node;
+using testing::nodeFrom;
+using testing::perturbed;
+using testing::someSensors;
 
 const NavStateManifold kNav;
 

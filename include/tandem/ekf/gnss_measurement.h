@@ -57,5 +57,13 @@ Measurement zeroVelocityMeasurement(const NavState& nav, double std);
 // Earth rate in body axes, z = w - R_b_n w_ie^n;
 // H = [0, 0, R_b_n [w_ie x], I, 0, diag(w), 0] (bias, scale and attitude terms).
 Measurement zeroRateMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b, double std);
+// The two as ONE 6-dim measurement (uncorrelated R: the same posterior as two sequential updates to first
+// order), z = [-v; w - R_b_n w_ie^n], R = diag(zupt_std^2 I, zaru_std^2 I); w the compensated rate
+// averaged over the static detector's window. The smoother's ZeroMotionFactor is this whitened.
+Measurement staticMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b, double zupt_std,
+                              double zaru_std);
+// The zero-rate std [rad/s]: the configured one, or (configured <= 0) the rate noise of the window's
+// mean, max(ARW) / sqrt(window) (window at least 1 ms).
+double zeroRateStd(double configured, const imu::ImuNoise& noise, double window_s);
 
 }  // namespace tandem::ekf

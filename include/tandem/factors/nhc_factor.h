@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include "tandem/factors/interval_motion.h"
 #include "tandem/factors/nav_block.h"
 #include "tandem/preint/preintegration.h"
 
@@ -43,41 +44,24 @@ class NonHolonomicFactor final : public ceres::SizedCostFunction<2, kNavAmbient,
 
 // The same constraint at an instant tau inside the interval after node i (the
 // filter applies it nhc_rate_hz times per second, between the nodes too), on
-// node i's blocks through the partial preintegration dR(tau), dv(tau) from t_i.
-// In the Earth-fixed frame w = n_i (imu_residual.h), to first order in w_ie tau:
-//   C_w_b(tau) = Exp(-w tau) C_i dR_c,
-//   v_w(tau) = v_i + g tau + C_i dv_c - [w x] C_i dv_tau - 2 w x (v_i tau + g tau^2/2 + C_i dp),
-// and v_b = C_w_b^T v_w is frame-invariant, so (w_b = C_i^T w)
-//   v_b(tau) = dR_c^T (C_i^T a + dv_c + w_b x m),  a = v_i + g tau - tau w x v_i,
-//   m = tau dv - dv_tau - 2 dp,  dR_c = dR Exp(J_phi ds),  dv_c = dv + J_v ds,
-//   ds = sensors_i - linearization,  e = U E (v_b + w_ib x l)  (E = rows y, z; U, w_ib as in NonHolonomicFactor).
-// Dropped: (w_ie tau)^2 terms, the sensor Jacobian of the Earth-rate term m (as
-// the IMU residual) and the gravity change along the path.
-// Jacobians (left attitude perturbation, as NonHolonomicFactor):
-//   de/d dv_i  = U E dR_c^T C_i^T (I - tau [w x]),
-//   de/d phi_i = U E dR_c^T (C_i^T [a x] - [m x] C_i^T [w x]),
-//   de/d ds    = U E ([v_b x] Jr(J_phi ds) J_phi + dR_c^T J_v),  de/d dr_i = 0;
-// plus the lever-arm term w_ib(tau) x l of NonHolonomicFactor with the rate averaged before tau,
-// compensated with sensors_i.
+// node i's blocks: e = U E (v_b(tau) + w_ib x l) with v_b(tau) and its Jacobians
+// from IntervalMotion (interval_motion.h, the derivation and what is dropped)
+// and the lever-arm term w_ib(tau) x l of NonHolonomicFactor with the rate
+// averaged before tau, compensated with sensors_i.
 class IntervalNhcFactor final : public ceres::SizedCostFunction<2, kNavAmbient, kSensorDim> {
  public:
   // `partial`: the preintegration from t_i to the instant; g_n, w_ie_n at node i.
   IntervalNhcFactor(const preint::Preintegration& partial, const Eigen::Vector3d& g_n,
-                    const Eigen::Vector3d& w_ie_n, const NhcLever& lever);
+                    const Eigen::Vector3d& w_ie_n, const NhcLever& lever)
+      : motion_(partial, g_n, w_ie_n), lever_(lever) {}
   // New increments (after re-integration about a new sensor estimate).
-  void setIncrements(const preint::Preintegration& partial);
-  double tau() const { return tau_; }
+  void setIncrements(const preint::Preintegration& partial) { motion_.setIncrements(partial); }
+  double tau() const { return motion_.tau(); }
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
  private:
-  double tau_ = 0.0;
-  Eigen::Quaterniond dq_;
-  Eigen::Vector3d dv_;
-  Eigen::Vector3d earth_terms_;  // m = tau dv - dv_tau - 2 dp
-  Eigen::Matrix<double, 3, kSensorDim> J_v_, J_phi_;
-  preint::SensorVector linearization_;
-  Eigen::Vector3d g_n_, w_ie_n_;
+  IntervalMotion motion_;
   NhcLever lever_;
 };
 

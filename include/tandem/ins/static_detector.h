@@ -5,8 +5,10 @@
 // rate is below max_rate. Engine vibration raises the per-sample std (the
 // bundled drive: 0.7-2.6 deg/s at rest), so the thresholds are the user's.
 #include <Eigen/Core>
+#include <cstdint>
 #include <deque>
 
+#include "tandem/core/time.h"
 #include "tandem/imu/imu_sample.h"
 
 namespace tandem::ins {
@@ -34,6 +36,21 @@ class StaticDetector {
   StaticDetectorOptions options_;
   std::deque<imu::ImuSample> samples_;
   double duration_ = 0.0;
+};
+
+// When the zero-velocity / zero-angular-rate pair is applied, one clock for the
+// filter (ekf::runFilter) and the smoother (smoother::ChainGraph): at the first
+// IMU sample end t at or after the next epoch at which the window is static;
+// the next epoch is then t + 1/rate_hz. The first epoch is the start t0.
+class StaticUpdateClock {
+ public:
+  StaticUpdateClock(double rate_hz, Timestamp t0);
+  // Whether the pair is due at the sample end t; advances the clock when it is.
+  bool due(Timestamp t, bool is_static);
+
+ private:
+  std::int64_t period_ns_;
+  Timestamp next_;
 };
 
 }  // namespace tandem::ins
