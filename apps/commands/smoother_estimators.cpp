@@ -112,6 +112,12 @@ Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
   o.nhc_std = setup.options.nhc_std;
   o.nhc_p_b_c_b = setup.options.nhc_p_b_c_b;
   o.nhc_rate_hz = setup.options.nhc_rate_hz;
+  o.zupt = setup.options.zupt;
+  o.zupt_rate_hz = setup.options.zupt_rate_hz;
+  o.zupt_std = setup.options.zupt_std;
+  o.zaru_std = setup.options.zaru_std;
+  o.static_detector = setup.options.static_detector;
+  o.zupt_gate_probability = setup.options.gate_probability;
   o.float_std_factor = sc.float_std_factor;
   o.single_std_factor = sc.single_std_factor;
   o.lever_rate_window_s = sc.lever_rate_window_s;

@@ -112,6 +112,11 @@ std::vector<ekf::FilterState> filterNodes(const NodeSchedule& schedule, const im
   o.nhc_std = options.nhc_std;
   o.nhc_p_b_c_b = options.nhc_p_b_c_b;
   o.nhc_rate_hz = options.nhc_rate_hz;
+  o.zupt = options.zupt;
+  o.zupt_rate_hz = options.zupt_rate_hz;
+  o.zupt_std = options.zupt_std;
+  o.zaru_std = options.zaru_std;
+  o.static_detector = options.static_detector;
   ekf::Ekf filter(initial, P0, o);
   // The estimate at each node time: after the update there (GNSS nodes), else at the IMU epoch.
   struct AtNodes : ekf::FilterObserver {
@@ -171,6 +176,8 @@ BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
   }
   // The prior is about the configured initial state, not the dead-reckoned node 0 (they are equal).
   graph.addInitialPrior(P0);
+  stats.zupt_factors = graph.zuptFactors();
+  stats.zupt_dropped = graph.zuptDropped();
   stats.build_s = secondsSince(t_build);
 
   const auto t_solve = std::chrono::steady_clock::now();

@@ -40,7 +40,10 @@ void ChainNode::setState(const ekf::FilterState& s) {
 }
 
 ChainGraph::ChainGraph(const SmootherOptions& options, const std::vector<GnssEpoch>& gnss)
-    : options_(options), gnss_(gnss) {
+    : options_(options),
+      gnss_(gnss),
+      zupt_detector_(options.static_detector),
+      zupt_raw_(options.static_detector) {
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -55,6 +58,8 @@ ChainGraph::ChainGraph(const SmootherOptions& options, const std::vector<GnssEpo
     gate_position_ = chi2Quantile(options.chi2_probability, 3.0);
     gate_velocity_ = gate_position_;
   }
+  if (options.zupt_gate_probability > 0.0 && options.zupt_gate_probability < 1.0)
+    zupt_gate_ = chi2Quantile(options.zupt_gate_probability, 3.0);
 }
 
 void ChainGraph::addNode(const NodeSpec& spec, const ekf::FilterState& initial,
@@ -91,6 +96,11 @@ void ChainGraph::addNode(const NodeSpec& spec, const ekf::FilterState& initial,
     next_nhc_ = n.t.plusNanoseconds(std::llround(1e9 / options_.nhc_rate_hz));
   } else if (options_.nhc) {
     addNhcFactors(nodes_[nodes_.size() - 2], n, interval);
+  }
+  if (options_.zupt && nodes_.size() == 1) {
+    zupt_clock_.emplace(options_.zupt_rate_hz, n.t);  // the filter's first static epoch: the start
+  } else if (options_.zupt) {
+    addZuptFactors(nodes_[nodes_.size() - 2], n, interval);
   }
   if (with_gnss) addGnssFactors(n, spec);
 }
@@ -144,15 +154,23 @@ factors::NhcLever ChainGraph::nhcLever(const IntervalData& interval, std::size_t
                            options_.noise.arw.cwiseAbs2() / window);
 }
 
-void ChainGraph::reintegrateNhc(ChainNode& n, const preint::SensorVector& sensors) {
-  if (n.nhc_between.empty() || n.interval == nullptr) return;
+void ChainGraph::reintegrateInstants(ChainNode& n, const preint::SensorVector& sensors) {
+  if ((n.nhc_between.empty() && n.zupt_between.empty()) || n.interval == nullptr) return;
   const IntervalData& interval = *n.interval;
   preint::Preintegration partial(n.t, sensors, options_.noise,
                                  interval.has_previous ? &interval.previous : nullptr);
-  std::size_t done = 0;
-  for (NhcInstant& instant : n.nhc_between) {
-    while (done < instant.pieces) partial.integrate(interval.pieces[done++]);
-    instant.cost->setIncrements(partial);
+  // Both lists are in time order: one pass over the pieces, each instant at its own end.
+  std::size_t done = 0, a = 0, b = 0;
+  while (a < n.nhc_between.size() || b < n.zupt_between.size()) {
+    const bool nhc_next = b == n.zupt_between.size() ||
+                          (a < n.nhc_between.size() && n.nhc_between[a].pieces <= n.zupt_between[b].pieces);
+    const std::size_t pieces = nhc_next ? n.nhc_between[a].pieces : n.zupt_between[b].pieces;
+    while (done < pieces) partial.integrate(interval.pieces[done++]);
+    if (nhc_next) {
+      n.nhc_between[a++].cost->setIncrements(partial);
+    } else {
+      n.zupt_between[b++].cost->setIncrements(partial);
+    }
   }
 }
 
@@ -260,7 +278,7 @@ std::size_t ChainGraph::reintegrateWhereNeeded() {
     const Eigen::Map<const preint::SensorVector> s(n.sensors.data());
     if (n.imu->preintegration().needsReintegration(s, options_.reintegration)) {
       n.imu->reintegrate(s);
-      reintegrateNhc(n, s);
+      reintegrateInstants(n, s);
       ++count;
     }
   }

@@ -122,6 +122,13 @@ ChainInformation ChainGraph::linearize() const {
       accumulate(*c.cost, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}},
                  nav_manifold_, info);
     }
+    if (n.zupt)
+      accumulate(*n.zupt, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}}, nav_manifold_,
+                 info);
+    for (const ZuptInstant& c : n.zupt_between) {
+      accumulate(*c.cost, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}},
+                 nav_manifold_, info);
+    }
     if (n.gnss_position.active) {
       accumulate(*n.gnss_position.cost, gnssLoss(n.gnss_position), {{k, n.nav.data(), true}},
                  nav_manifold_, info);
@@ -158,6 +165,13 @@ void ChainGraph::marginalizeOldest() {
     accumulate(*n0.nhc, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}}, nav_manifold_,
                info);
   for (const NhcInstant& c : n0.nhc_between) {
+    accumulate(*c.cost, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}},
+               nav_manifold_, info);
+  }
+  if (n0.zupt)
+    accumulate(*n0.zupt, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}}, nav_manifold_,
+               info);
+  for (const ZuptInstant& c : n0.zupt_between) {
     accumulate(*c.cost, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}},
                nav_manifold_, info);
   }

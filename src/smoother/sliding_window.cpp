@@ -67,6 +67,8 @@ class Window {
         return;
       }
       graph_.addNode(sched_.nodes[k], predicted, &sched_.intervals[k - 1], false);
+      stats_.zupt_factors = graph_.zuptFactors();
+      stats_.zupt_dropped = graph_.zuptDropped();
       gateGnss(sched_.nodes[k], graph_.predictNewest(newest_.P));
       solveNewest();
       if (!stats_.failure.empty()) return;

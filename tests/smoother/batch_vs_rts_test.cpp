@@ -17,8 +17,9 @@ namespace {
 
 // Prior sensor errors: zero, or a calibration-like non-zero prior mean with a short correlation time
 // (the Gauss-Markov mean of both estimators is the prior, so they must still agree); or zero and
-// the NHC at a point away from the IMU (its lever-arm and rate terms are one model in both).
-enum class Variant { kZero, kNonZeroMean, kNhcLever };
+// the NHC at a point away from the IMU (its lever-arm and rate terms are one model in both); or
+// zero and ZUPT/ZARU (the drive starts with 20 s static and ends with a stop and 2 s static).
+enum class Variant { kZero, kNonZeroMean, kNhcLever, kZupt };
 class BatchVsRts : public ::testing::TestWithParam<Variant> {};
 
 TEST_P(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
@@ -37,6 +38,7 @@ TEST_P(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
     so.nhc_std = Eigen::Vector2d(0.05, 0.08);
     so.nhc_p_b_c_b = Eigen::Vector3d(0.0, 0.0, 0.8);
   }
+  if (GetParam() == Variant::kZupt) so.zupt = true;
   if (GetParam() == Variant::kNonZeroMean) {
     start.sensors.gyro_bias = Eigen::Vector3d(2.0, -1.5, 1.0) * units::kDegPerHourToRadPerSec;
     start.sensors.accel_bias = Eigen::Vector3d(0.3, -0.2, 0.4) * 1e-3 * 9.81;
@@ -48,9 +50,19 @@ TEST_P(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
   so.chi2_probability = 0.0;
   so.loss = RobustLoss::kNone;
   testing::Trajectory ekf_out, rts_out;
-  testing::runFilterAndRts(sim, so, &ekf_out, &rts_out, start);
+  const ekf::FilterRunSummary filter = testing::runFilterAndRts(sim, so, &ekf_out, &rts_out, start);
   const BatchResult batch = runBatch(sim.imu_measured, sim.gnss, start, testing::initialCovariance(so.noise), so);
   ASSERT_TRUE(batch.stats.converged);
+  if (GetParam() == Variant::kZupt) {
+    // The same static epochs: the filter's accepted updates are the batch's factors, and the epochs the
+    // noise-free IMU shows as static while cruising are the filter's rejections and the batch's dropped ones.
+    std::printf("ZUPT/ZARU: filter %zu applied, %zu rejected; batch %zu factors, %zu dropped\n",
+                filter.stats.zupt_updates, filter.stats.zupt_rejected, batch.stats.zupt_factors,
+                batch.stats.zupt_dropped);
+    EXPECT_GT(filter.stats.zupt_updates, 15u);
+    EXPECT_EQ(batch.stats.zupt_factors, filter.stats.zupt_updates);
+    EXPECT_EQ(batch.stats.zupt_dropped, filter.stats.zupt_rejected);
+  }
   std::map<std::int64_t, std::size_t> rts_at;
   for (std::size_t k = 0; k < rts_out.nav.size(); ++k) rts_at[rts_out.nav[k].t.ns()] = k;
 
@@ -94,10 +106,16 @@ TEST_P(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
   EXPECT_LT(ratio_hi, 1.02);
 }
 
-INSTANTIATE_TEST_SUITE_P(Prior, BatchVsRts, ::testing::Values(Variant::kZero, Variant::kNonZeroMean, Variant::kNhcLever),
+INSTANTIATE_TEST_SUITE_P(Prior, BatchVsRts,
+                         ::testing::Values(Variant::kZero, Variant::kNonZeroMean, Variant::kNhcLever, Variant::kZupt),
                          [](const ::testing::TestParamInfo<Variant>& i) {
-                           return i.param == Variant::kZero ? "Zero" : i.param == Variant::kNonZeroMean ? "NonZeroMean"
-                                                                                                     : "NhcLever";
+                           switch (i.param) {
+                             case Variant::kZero: return "Zero";
+                             case Variant::kNonZeroMean: return "NonZeroMean";
+                             case Variant::kNhcLever: return "NhcLever";
+                             case Variant::kZupt: return "Zupt";
+                           }
+                           return "";
                          });
 
 }  // namespace

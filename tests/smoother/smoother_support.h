@@ -42,8 +42,8 @@ inline auto collectInto(Trajectory& t) {
   };
 }
 
-// The filter (feedback) and its RTS pass, outputs at every IMU epoch.
-inline void runFilterAndRts(const sim::SimOutput& sim, const smoother::SmootherOptions& so,
+// The filter (feedback) and its RTS pass, outputs at every IMU epoch; returns the filter's summary.
+inline ekf::FilterRunSummary runFilterAndRts(const sim::SimOutput& sim, const smoother::SmootherOptions& so,
                             Trajectory* ekf_out, Trajectory* rts_out,
                             const std::optional<ekf::FilterState>& start = std::nullopt) {
   ekf::EkfOptions o;
@@ -55,6 +55,12 @@ inline void runFilterAndRts(const sim::SimOutput& sim, const smoother::SmootherO
   o.nhc_std = so.nhc_std;
   o.nhc_p_b_c_b = so.nhc_p_b_c_b;
   o.nhc_rate_hz = so.nhc_rate_hz;
+  o.zupt = so.zupt;
+  o.zupt_rate_hz = so.zupt_rate_hz;
+  o.zupt_std = so.zupt_std;
+  o.zaru_std = so.zaru_std;
+  o.static_detector = so.static_detector;
+  if (so.zupt_gate_probability > 0.0 && so.zupt_gate_probability < 1.0) o.gate_probability = so.zupt_gate_probability;
   ekf::Ekf filter(start ? *start : driveStart(sim), initialCovariance(so.noise), o);
   ekf::RtsRecorder recorder(filter, o.noise, true);
   struct Collect : ekf::FilterObserver {
@@ -66,12 +72,13 @@ inline void runFilterAndRts(const sim::SimOutput& sim, const smoother::SmootherO
   } collect;
   collect.out = ekf_out;
   ekf::ObserverFanout fan({&collect, &recorder});
-  ekf::runFilter(sim.imu_measured, sim.gnss, filter, fan);
-  if (rts_out == nullptr) return;
+  const ekf::FilterRunSummary summary = ekf::runFilter(sim.imu_measured, sim.gnss, filter, fan);
+  if (rts_out == nullptr) return summary;
   for (const ekf::SmoothedEpoch& e : recorder.smooth()) {
     rts_out->nav.push_back(e.state.nav);
     rts_out->var.push_back(e.P_nav.diagonal());
   }
+  return summary;
 }
 
 // Largest horizontal error inside [t0, t1) seconds after the scenario start.

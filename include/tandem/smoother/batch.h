@@ -35,6 +35,8 @@ struct BatchStats {
   double final_cost = 0.0;
   std::size_t reintegrated = 0;
   OutlierCounts outliers;
+  std::size_t zupt_factors = 0;  // options.zupt: static epochs with a zero-velocity/zero-rate factor
+  std::size_t zupt_dropped = 0;  // static epochs whose zero-velocity test failed (no factor)
   std::string covariance_method;  // "ceres", "chain", "chain (ceres::Covariance failed)", "none"
   bool covariance_ok = false;
   double build_s = 0.0, solve_s = 0.0, covariance_s = 0.0;

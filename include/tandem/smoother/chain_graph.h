@@ -23,6 +23,7 @@
 #include <array>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "tandem/core/gnss_epoch.h"
@@ -33,6 +34,8 @@
 #include "tandem/factors/manifolds.h"
 #include "tandem/factors/nhc_factor.h"
 #include "tandem/factors/sensor_process_factor.h"
+#include "tandem/factors/zero_motion_factor.h"
+#include "tandem/ins/static_detector.h"
 #include "tandem/smoother/node_schedule.h"
 #include "tandem/smoother/options.h"
 
@@ -48,13 +51,16 @@ struct GnssFactorState {
   bool reweighted = false;
 };
 
-// The non-holonomic constraint at an instant inside the interval after a node
-// (the filter's NHC epochs between the nodes), on that node's blocks.
-struct NhcInstant {
+// A pseudo-measurement at an instant inside the interval after a node (the
+// filter's NHC or ZUPT/ZARU epochs between the nodes), on that node's blocks.
+template <class Cost>
+struct InstantFactor {
   std::size_t pieces = 0;  // the instant is the end of the interval's first `pieces` pieces
-  std::unique_ptr<factors::IntervalNhcFactor> cost;
+  std::unique_ptr<Cost> cost;
   ceres::ResidualBlockId id = nullptr;
 };
+using NhcInstant = InstantFactor<factors::IntervalNhcFactor>;
+using ZuptInstant = InstantFactor<factors::IntervalZeroMotionFactor>;
 
 struct ChainNode {
   Timestamp t;
@@ -67,6 +73,10 @@ struct ChainNode {
   std::unique_ptr<factors::NonHolonomicFactor> nhc;  // an epoch at this node
   ceres::ResidualBlockId nhc_id = nullptr;
   std::vector<NhcInstant> nhc_between;  // epochs inside the interval to the next node
+  // options.zupt, at the filter's static epochs (ins::StaticUpdateClock):
+  std::unique_ptr<factors::ZeroMotionFactor> zupt;  // an epoch at this node
+  ceres::ResidualBlockId zupt_id = nullptr;
+  std::vector<ZuptInstant> zupt_between;  // epochs inside the interval to the next node
   std::unique_ptr<factors::LinearPrior> prior;  // on this node
   ceres::ResidualBlockId prior_id = nullptr;
   // The link to the next node.
@@ -138,6 +148,10 @@ class ChainGraph {
   // Chi-square test of the GNSS factors of nodes [first, end) without their loss.
   OutlierCounts testGnss(std::size_t first, std::size_t end);
 
+  // options.zupt: static epochs with a factor, and those whose zero-velocity test failed (none added).
+  std::size_t zuptFactors() const { return zupt_factors_; }
+  std::size_t zuptDropped() const { return zupt_dropped_; }
+
   ChainInformation linearize() const;
   // Removes the oldest node, keeping its information as a LinearPrior on the
   // next one (Schur complement at the current estimate, fixed there).
@@ -148,7 +162,10 @@ class ChainGraph {
   // The NHC epochs in (prev.t, n.t]: node factor at n.t, interval factors before.
   void addNhcFactors(ChainNode& prev, ChainNode& n, const IntervalData* interval);
   factors::NhcLever nhcLever(const IntervalData& interval, std::size_t k) const;
-  void reintegrateNhc(ChainNode& n, const preint::SensorVector& sensors);
+  void reintegrateInstants(ChainNode& n, const preint::SensorVector& sensors);
+  // The static epochs in (prev.t, n.t] (chain_zupt.cpp).
+  void addZuptFactors(ChainNode& prev, ChainNode& n, const IntervalData* interval);
+  bool passesZuptTest(const ceres::CostFunction& cost, const double* nav, const double* sensors);
   void createGnssFactors(ChainNode& n, const NodeSpec& spec);
   void activate(GnssFactorState& g, double* nav, double* sensors);
   void deactivate(GnssFactorState& g);
@@ -163,6 +180,13 @@ class ChainGraph {
   factors::NavStateManifold nav_manifold_;
   std::deque<ChainNode> nodes_;
   Timestamp next_nhc_;  // the filter's next NHC epoch
+  // options.zupt: the filter's detector (compensated increments), the raw window mean, its clock.
+  ins::StaticDetector zupt_detector_;
+  ins::StaticDetector zupt_raw_;
+  std::optional<ins::StaticUpdateClock> zupt_clock_;
+  double zupt_gate_ = 0.0;
+  std::size_t zupt_factors_ = 0;
+  std::size_t zupt_dropped_ = 0;
   preint::SensorVector process_mean_ = preint::SensorVector::Zero();  // Gauss-Markov mean of the sensors
   double gate_position_ = 0.0;
   double gate_velocity_ = 0.0;

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "tandem/imu/imu_model.h"
+#include "tandem/ins/static_detector.h"
 #include "tandem/preint/preintegration.h"
 
 namespace tandem::smoother {
@@ -33,6 +34,21 @@ struct SmootherOptions {
   Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);  // lateral, vertical [m/s]
   Eigen::Vector3d nhc_p_b_c_b = Eigen::Vector3d::Zero();      // constraint point from the IMU, body [m]
   double nhc_rate_hz = 10.0;  // [Hz]
+
+  // Zero velocity + zero angular rate while the IMU window is static: the filter's
+  // ekf.zupt pair (factors::ZeroMotionFactor, the filter's R), at the filter's
+  // epochs (ins::StaticDetector on the increments compensated with the previous
+  // node's sensors, ins::StaticUpdateClock). The filter's NIS gate rejects the
+  // epochs the detector takes for static while the vehicle moves smoothly (a
+  // cruise looks static to the IMU); here such an epoch gets no factor when its
+  // zero-velocity residual at the initial values fails the chi-square test
+  // (3 dof, zupt_gate_probability) against zupt_std alone.
+  bool zupt = false;
+  double zupt_rate_hz = 1.0;  // [Hz]
+  double zupt_std = 0.02;     // [m/s]
+  double zaru_std = 0.0;      // [rad/s]; 0 = max(ARW) / sqrt(window)
+  ins::StaticDetectorOptions static_detector;
+  double zupt_gate_probability = 0.9999;  // the filter's gate_probability; <= 0 or >= 1: no test
 
   // Nodes: at every GNSS epoch; while GNSS is missing, one every outage_node_spacing_s.
   double outage_node_spacing_s = 1.0;

@@ -41,6 +41,8 @@ struct WindowStats {
   std::size_t reintegrated = 0;
   OutlierCounts outliers;
   std::size_t gate_reopened = 0;     // epochs accepted because the gate re-opened
+  std::size_t zupt_factors = 0;      // options.zupt: static epochs with a zero-velocity/zero-rate factor
+  std::size_t zupt_dropped = 0;      // static epochs whose zero-velocity test failed (no factor)
   std::vector<Timestamp> gnss_used;  // the GNSS epochs that got a node
   // CPU time of this thread [s] (wall time is unreliable on a loaded machine).
   double solve_s = 0.0;            // solver, summed
