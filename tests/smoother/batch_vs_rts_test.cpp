@@ -11,6 +11,7 @@
 #include "tandem/core/perturbation.h"
 #include "tandem/geodesy/earth.h"
 #include "tandem/smoother/batch.h"
+#include "tandem/smoother/sliding_window.h"
 
 namespace tandem::smoother {
 namespace {
@@ -38,6 +39,8 @@ TEST_P(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
     so.nhc_std = Eigen::Vector2d(0.05, 0.08);
     so.nhc_p_b_c_b = Eigen::Vector3d(0.0, 0.0, 0.8);
   }
+  // With GNSS velocity (as the Zero variant, measured 0.091 sigma); with position-only GNSS the two
+  // agree to 0.22 sigma (roll), the weaker attitude observability of the NhcLever variant.
   if (GetParam() == Variant::kZupt) so.zupt = true;
   if (GetParam() == Variant::kNonZeroMean) {
     start.sensors.gyro_bias = Eigen::Vector3d(2.0, -1.5, 1.0) * units::kDegPerHourToRadPerSec;
@@ -62,6 +65,14 @@ TEST_P(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
     EXPECT_GT(filter.stats.zupt_updates, 15u);
     EXPECT_EQ(batch.stats.zupt_factors, filter.stats.zupt_updates);
     EXPECT_EQ(batch.stats.zupt_dropped, filter.stats.zupt_rejected);
+    // The window decides on its predicted initial values (not the filter's), the same epochs here.
+    testing::Trajectory lagged, realtime;
+    const WindowStats ws = runWindow(sim.imu_measured, sim.gnss, start, testing::initialCovariance(so.noise), so,
+                                     testing::collectInto(lagged), testing::collectInto(realtime));
+    ASSERT_TRUE(ws.failure.empty()) << ws.failure;
+    std::printf("ZUPT/ZARU: window %zu factors, %zu dropped\n", ws.zupt_factors, ws.zupt_dropped);
+    EXPECT_EQ(ws.zupt_factors, filter.stats.zupt_updates);
+    EXPECT_EQ(ws.zupt_dropped, filter.stats.zupt_rejected);
   }
   std::map<std::int64_t, std::size_t> rts_at;
   for (std::size_t k = 0; k < rts_out.nav.size(); ++k) rts_at[rts_out.nav[k].t.ns()] = k;
