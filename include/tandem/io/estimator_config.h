@@ -22,6 +22,8 @@
 //     static_gyro_std_deg_s: 0.5  #   per-axis std of the rate and specific force
 //     static_accel_std_m_s2: 0.05 #   over the window, and the mean rate
 //     static_max_rate_deg_s: 1.0
+// The nhc*, zupt* and static_* keys are the model of the smoothers too (window,
+// window_rt, batch: apps/commands/smoother_estimators.cpp).
 // Errors name the config file and line.
 #include <string>
 

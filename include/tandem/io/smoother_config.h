@@ -18,6 +18,9 @@
 //     single_std_factor: 10.0        # RTKLIB Q=3..6 std multiplier
 //     lever_rate_window_s: 0.02      # body-rate averaging for the lever-arm velocity
 //     num_threads: 1
+// The measurement model is the filter's: the smoothers read the `ekf:` section's
+// nhc*, zupt*, static_* keys (and gate_probability for the zero-velocity test of
+// the static epochs, docs/smoother.md); there are no smoother twins of them.
 // Errors name the config file and line. The KF-GINS dialect has no such
 // section (defaults).
 #include <string>
