@@ -76,6 +76,7 @@ std::string windowSummary(const smoother::WindowStats& st, const smoother::Smoot
     << c.position_dropped + c.velocity_dropped << " dropped and "
     << c.position_reweighted + c.velocity_reweighted << " re-weighted by the chi-square test; "
     << st.reintegrated << " re-integrations; " << st.marginalized << " nodes marginalized";
+  if (o.zupt) s << "; ZUPT/ZARU " << st.zupt_factors << " factors, " << st.zupt_dropped << " static epochs dropped";
   if (st.not_converged > 0) s << "; " << st.not_converged << " solves stopped at the iteration limit";
   if (st.covariance_failures > 0) s << "; " << st.covariance_failures << " covariances not positive definite";
   s << " (" << st.wall_s << " s)";
@@ -92,7 +93,10 @@ std::string batchSummary(const smoother::BatchStats& st, double seconds) {
     << st.final_cost << "; GNSS chi-square: " << c.position_dropped + c.velocity_dropped
     << " dropped, " << c.position_reweighted + c.velocity_reweighted << " re-weighted of "
     << c.position_tested + c.velocity_tested << "; " << st.reintegrated
-    << " re-integrations; covariance " << st.covariance_method
+    << " re-integrations; ";
+  if (st.zupt_factors + st.zupt_dropped > 0)
+    s << "ZUPT/ZARU " << st.zupt_factors << " factors, " << st.zupt_dropped << " static epochs dropped; ";
+  s << "covariance " << st.covariance_method
     << (st.covariance_ok ? "" : " (not positive definite somewhere)") << " (" << seconds << " s)";
   return s.str();
 }
