@@ -113,9 +113,12 @@ Result<eval::Reference> loadReference(const std::string& path, const CompareCase
 
 Result<std::vector<EstimatorOutput>> runComparison(const CompareCase& c, const std::vector<std::string>& names,
                                                    bool keep_covariance, std::ostream* progress,
-                                                   const std::string& progress_label) {
+                                                   const std::string& progress_label, std::string* start_note) {
   auto setup = filterSetup(c.config, c.inputs);
   if (!setup) return setup.error();
+  if (start_note != nullptr) {
+    *start_note = "start at " + std::to_string(setup.value().state.nav.t.seconds()) + " s: " + setup.value().how;
+  }
   EstimatorContext context{c.config, c.inputs, setup.value(), keep_covariance, progress, progress_label};
   return runEstimators(context, names);
 }
@@ -196,8 +199,10 @@ int compareCommand(const CompareOptions& options, std::ostream& out, std::ostrea
   out << "compare: " << names.value().size() << " estimators, " << cc.outages.size() << " outages, "
       << cc.withheld.size() << " of " << cc.all_gnss.size() << " GNSS epochs withheld from all\n";
 
-  auto outputs = runComparison(cc, names.value(), true, options.quiet ? nullptr : &err, tag + ":");
+  std::string start_note;
+  auto outputs = runComparison(cc, names.value(), true, options.quiet ? nullptr : &err, tag + ":", &start_note);
   if (!outputs) return fail(1, outputs.error().message);
+  out << start_note << "\n";
   std::vector<ScoredEstimator> scored;
   for (const EstimatorOutput& o : outputs.value()) {
     ScoredEstimator s;
@@ -213,6 +218,7 @@ int compareCommand(const CompareOptions& options, std::ostream& out, std::ostrea
   bool any_scored = false;
   for (const ScoredEstimator& s : scored) any_scored = any_scored || s.metrics.whole.stats.count > 0;
   std::vector<std::string> warnings = cc.inputs.warnings;
+  if (start_note.find("NOT observed") != std::string::npos) warnings.push_back(start_note);
   if (!any_scored && !scored.empty()) {
     if (!options.reference_path.empty()) {
       return fail(1, options.reference_path + ": no epoch of any estimate is covered by the reference (another "

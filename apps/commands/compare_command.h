@@ -46,9 +46,10 @@ Result<CompareCase> loadCompareCase(const std::string& config_path, const std::s
 // (fixed epochs) or i2Nav GNSS text; "" = every fixed GNSS epoch of the input.
 Result<eval::Reference> loadReference(const std::string& path, const CompareCase& c);
 
-// Runs `names` on the case from the filter's start (the same for all).
+// Runs `names` on the case from the filter's start (the same for all); `start_note` (if given)
+// receives how that start was obtained.
 Result<std::vector<EstimatorOutput>> runComparison(const CompareCase& c, const std::vector<std::string>& names,
                                                    bool keep_covariance, std::ostream* progress,
-                                                   const std::string& progress_label);
+                                                   const std::string& progress_label, std::string* start_note = nullptr);
 
 }  // namespace tandem::app
