@@ -10,6 +10,7 @@
 #include "tandem/core/units.h"
 #include "tandem/ekf/filter_run.h"
 #include "tandem/ekf/rts.h"
+#include "tandem/imu/imu_model.h"
 #include "tandem/ins/alignment.h"
 #include "tandem/io/estimator_config.h"
 #include "tandem/io/table_writer.h"
@@ -54,6 +55,7 @@ Result<FilterSetup> initialFilterState(const io::RunConfig& config, const io::Ek
     a.gyrocompass = ekf_config.gyrocompass;
     a.gsf_models = ekf_config.gsf_models;
     a.gsf_yaw_std = ekf_config.gsf_yaw_std;
+    a.gyro_bias_std = imu::initialSensorStd(config.imu.noise).head<3>().maxCoeff();
     a.p_b_a_b = config.gnss ? config.gnss->p_b_a_b : Eigen::Vector3d::Zero();
     // initial.time_s given: align on the data from there on (a start anywhere in the log).
     auto aligned = ini.time_s ? alignFrom(Timestamp::fromSeconds(*ini.time_s), inputs, a)

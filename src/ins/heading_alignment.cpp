@@ -87,6 +87,8 @@ Result<AlignmentResult> alignByYawGsf(const imu::ImuLog& log, const std::vector<
   o.gyro_bias = partial.gyro_bias;
   o.p_b_a_b = options.p_b_a_b;
   o.lat = gnss[k0].p_llh.x();
+  if (levelled) o.settle_s = 0.0;
+  if (!levelled) o.yaw_psd += options.gyro_bias_std * options.gyro_bias_std * 30.0;
   const Timestamp t0 = gnss[k0].t;
   YawGsf gsf(o, startLevel(log, static_end, level, levelled), v0.head<2>());
 
@@ -120,6 +122,13 @@ Result<AlignmentResult> alignByYawGsf(const imu::ImuLog& log, const std::vector<
     if (gsf.updates() >= options.gsf_min_updates && gsf.yawVariance() < options.gsf_yaw_std * options.gsf_yaw_std) {
       fill(k, *v);
       result.heading_converged = true;
+      if (levelled && options.estimate_gyro_bias && !options.gyrocompass) {
+        // The static mean gyro held the horizontal Earth rate too (levelling knows only the vertical
+        // one): with the start's heading now known, remove it (Groves 2013, eq. 5.104's w_ie^b).
+        const double yaw_start = wrapPi(gsf.yaw() - gsf.yawChangeSinceStart());
+        const Eigen::Matrix3d R_b_n = dcmFromEuler(Eigen::Vector3d(level.x(), level.y(), yaw_start)).transpose();
+        result.gyro_bias -= R_b_n * Eigen::Vector3d(geodesy::kEarthRate * std::cos(o.lat), 0.0, 0.0);
+      }
       result.method = (levelled ? "static levelling over " + std::to_string(partial.static_duration) + " s, " : std::string()) +
                       "heading by the Gaussian-sum yaw estimator, converged at " + std::to_string(gnss[k].t.seconds()) +
                       " s after " + std::to_string(secondsBetween(t0, gnss[k].t)) + " s (yaw std " +

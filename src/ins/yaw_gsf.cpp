@@ -17,7 +17,7 @@ double yawOf(const Eigen::Quaterniond& q) { return eulerFromQuat(q).z(); }
 }  // namespace
 
 YawGsf::YawGsf(const YawGsfOptions& options, const Eigen::Quaterniond& q_level, const Eigen::Vector2d& v_ne0)
-    : options_(options), g_n_(geodesy::normalGravityNed(options.lat, 0.0)) {
+    : options_(options), g_n_(geodesy::normalGravityNed(options.lat, 0.0)), q_start_(q_level), q_carried_(q_level) {
   const int n = std::max(options_.models, 2);
   const double spacing = 2.0 * kPi / n;
   models_.resize(static_cast<std::size_t>(n));
@@ -36,6 +36,8 @@ YawGsf::YawGsf(const YawGsfOptions& options, const Eigen::Quaterniond& q_level, 
 void YawGsf::predict(const imu::ImuSample& s) {
   if (!(s.dt > 0.0)) return;
   const double dt = s.dt;
+  elapsed_ += dt;
+  const double tilt_gain = elapsed_ < options_.settle_s ? options_.settle_tilt_gain : options_.tilt_gain;
   const Eigen::Vector3d dtheta = s.dtheta_b - options_.gyro_bias * dt;
   // Low-passed rate (time constant 0.05 s) for the lever-arm velocity.
   const double alpha = std::min(1.0, dt / 0.05);
@@ -46,6 +48,7 @@ void YawGsf::predict(const imu::ImuSample& s) {
   const Eigen::Vector3d f_pred_unit = f_pred.normalized();
   const Eigen::Matrix3d Q = Eigen::Vector3d(options_.accel_psd * dt, options_.accel_psd * dt, options_.yaw_psd * dt)
                                 .asDiagonal();
+  q_carried_ = (q_earth * q_carried_ * q_body).normalized();
   for (Model& m : models_) {
     const Eigen::Vector3d dv_n = m.q_n_b * s.dv_b;
     // Covariance first (F at the prior yaw), then the state.
@@ -59,7 +62,7 @@ void YawGsf::predict(const imu::ImuSample& s) {
     Eigen::Vector3d correction = Eigen::Vector3d::Zero();
     const double f_norm = dv_n.norm() / dt;
     if (f_norm > 1e-6) {
-      correction = (dv_n / (f_norm * dt)).cross(f_pred_unit) * (options_.tilt_gain * dt);
+      correction = (dv_n / (f_norm * dt)).cross(f_pred_unit) * (tilt_gain * dt);
       correction.z() = 0.0;
     }
     m.q_n_b = (quatExp(correction) * q_earth * m.q_n_b * q_body).normalized();
@@ -83,7 +86,7 @@ void YawGsf::update(const Eigen::Vector2d& v_ne, double vel_std) {
     Eigen::Matrix3d IKH = Eigen::Matrix3d::Identity();
     IKH.leftCols<2>() -= K;
     m.P = IKH * m.P * IKH.transpose() + K * R * K.transpose();  // Joseph form
-    m.log_weight += -0.5 * y.dot(S_inv * y) - 0.5 * std::log(S.determinant());
+    if (elapsed_ >= options_.settle_s) m.log_weight += -0.5 * y.dot(S_inv * y) - 0.5 * std::log(S.determinant());
     max_log = std::max(max_log, m.log_weight);
   }
   // Normalize in the log domain; a floor keeps every model alive (a weight of
@@ -100,6 +103,8 @@ void YawGsf::update(const Eigen::Vector2d& v_ne, double vel_std) {
   }
   ++updates_;
 }
+
+double YawGsf::yawChangeSinceStart() const { return wrapPi(yawOf(q_carried_) - yawOf(q_start_)); }
 
 double YawGsf::yaw() const {
   double s = 0.0, c = 0.0;

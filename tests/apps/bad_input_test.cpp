@@ -182,8 +182,10 @@ TEST(BadInput, GnssStartingBeforeTheImuRunsWithAWarning) {
   const Outcome r = run(data / "config.yaml", {"ekf", "rts", "window", "batch"}, tmp.path() / "out");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("1 GNSS epochs before and 0 after the IMU log"), std::string::npos) << r.err;
+  // The heading comes from the data (Gaussian-sum estimator): the constant-speed cruise shows none, the
+  // turn (10-20 s) does, so every estimate starts within the turn and runs to the end (> 20 s of 40 s).
   for (const char* f : {"ekf.csv", "rts.csv", "window.csv", "batch.csv"}) {
-    EXPECT_GT(lines(readAll((tmp.path() / "out" / f).string())).size(), 3000u) << f;
+    EXPECT_GT(lines(readAll((tmp.path() / "out" / f).string())).size(), 2000u) << f;
   }
   expectNoTemporaries(tmp.path() / "out");
 }

@@ -86,6 +86,7 @@ void runFrom(const sim::SimOutput& o, imu::ImuGrade grade, bool true_start, Trac
   } else {
     ins::AlignmentOptions a;
     a.p_b_a_b = opt.p_b_a_b;
+    a.gyro_bias_std = imu::initialSensorStd(opt.noise).head<3>().maxCoeff();
     auto aligned = ins::align(o.imu_measured, o.gnss, a);
     ASSERT_TRUE(aligned.ok()) << aligned.error().message;
     start.nav = aligned.value().state;

@@ -69,6 +69,7 @@ Outcome alignOn(const sim::Scenario& scenario) {
   const sim::SimOutput& o = sim.value();
   AlignmentOptions opt;
   opt.p_b_a_b = scenario.gnss.p_b_a_b;
+  if (scenario.imu_grade) opt.gyro_bias_std = imu::initialSensorStd(imu::noisePreset(*scenario.imu_grade)).head<3>().maxCoeff();
   auto a = align(o.imu_measured, o.gnss, opt);
   EXPECT_TRUE(a.ok()) << a.error().message;
   Outcome out;

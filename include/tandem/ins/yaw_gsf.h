@@ -30,6 +30,11 @@ struct YawGsfOptions {
   double accel_psd = 0.05;         // [m^2/s^3] each model's velocity process noise (tilt, vibration)
   double yaw_psd = 1e-4;           // [rad^2/s] each model's yaw random walk (gyro bias)
   double min_vel_std = 0.1;        // [m/s] floor on the GNSS velocity std
+  // A start in motion has its tilt from a mean specific force that holds the acceleration:
+  // for settle_s the tilt gain is settle_tilt_gain and the weights are not updated (the
+  // velocity states are), so no hypothesis is judged on a tilt error. 0 after a static levelling.
+  double settle_s = 5.0;           // [s]
+  double settle_tilt_gain = 1.0;   // [1/s]
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  // [rad/s] removed from every increment
   Eigen::Vector3d p_b_a_b = Eigen::Vector3d::Zero();    // lever arm, antenna rel. to IMU, body [m]
   double lat = 0.0;                // [rad] for the Earth rate
@@ -52,6 +57,9 @@ class YawGsf {
   double yawVariance() const;  // composite [rad^2]
   // The heaviest model's attitude rotated about the vertical to the composite yaw.
   Eigen::Quaterniond attitude() const;
+  // Yaw rotation from the start to now by the gyros alone (no correction):
+  // the heading at the start is yaw() minus this (a static start's heading).
+  double yawChangeSinceStart() const;
   int updates() const { return updates_; }
   const std::vector<double>& weights() const { return weights_; }
 
@@ -66,9 +74,11 @@ class YawGsf {
   std::vector<Model> models_;
   std::vector<double> weights_;
   Eigen::Vector3d g_n_;
+  Eigen::Quaterniond q_start_, q_carried_;  // the start attitude, and it carried by the gyros
   Eigen::Vector3d a_n_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_ib_b_ = Eigen::Vector3d::Zero();  // low-passed body rate for the lever arm
   int updates_ = 0;
+  double elapsed_ = 0.0;  // [s] of IMU data seen
 };
 
 }  // namespace tandem::ins
