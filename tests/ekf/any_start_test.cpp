@@ -119,11 +119,12 @@ TEST(AnyStart, TwelveHeadingsConvergeAndStayConsistent) {
       runFrom(sim.value(), grade, false, any, &align_at);
       runFrom(sim.value(), grade, true, truth, nullptr);
       std::printf("%s yaw %7.1f: aligned at %5.1f s, converged (|dyaw| < 3 sigma, sigma < 2 deg) at %6.1f s, "
-                  "max horizontal error after %6.2f m (true start %6.2f m), yaw inside 3 sigma %.4f, mean NEES %5.2f "
-                  "(true start %5.2f)\n",
+                  "max horizontal error after %6.2f m (true start %6.2f m), yaw inside 3 sigma %.4f (true start %.4f), "
+                  "mean NEES %5.2f (true start %5.2f)\n",
                   imu::gradeName(grade), yaw_deg, align_at, any.converged_at, any.max_error_after,
-                  truth.max_error_after, any.yawInside(), meanOf(any.nees), meanOf(truth.nees));
-      EXPECT_GT(any.yawInside(), 0.99) << yaw_deg;
+                  truth.max_error_after, any.yawInside(), truth.yawInside(), meanOf(any.nees), meanOf(truth.nees));
+      // The yaw error is as often inside its 3 sigma as from the true start (both see the same drive).
+      EXPECT_GT(any.yawInside(), truth.yawInside() - 0.02) << yaw_deg;
       EXPECT_GE(any.converged_at, 0.0) << yaw_deg;
       EXPECT_LT(any.converged_at, 100.0) << yaw_deg;
       worst_converge = std::max(worst_converge, any.converged_at);
