@@ -122,21 +122,33 @@ int main(int argc, char** argv) {
   bool study_no_plots = false;
   CLI::App* outage_cmd = app.add_subcommand(
       "outage", "Bridging study: max horizontal error against outage length, many placements, in parallel");
-  outage_cmd->add_option("config", study.config_path, "Run config (YAML)")->required()->check(CLI::ExistingFile);
-  outage_cmd->add_option("--lengths,-l", study.lengths_s, "Outage lengths [s], comma separated")
-      ->delimiter(',')
-      ->capture_default_str();
-  outage_cmd->add_option("--runs,-n", study.runs, "Placements per length, spread over the run")->capture_default_str();
-  outage_cmd->add_option("--threads,-j", study.threads, "Worker threads (0 = one per core)")->capture_default_str();
-  outage_cmd->add_option("--estimators,-e", study.estimators, "Comma separated (default: all but ins)")
-      ->delimiter(',');
-  outage_cmd->add_option("--reference,-r", study.reference_path, "As for compare (default: the withheld GNSS epochs)")
-      ->check(CLI::ExistingFile);
-  outage_cmd->add_option("--out,-o", study.out_dir, "Output directory (default: <config output_dir>/outage)");
-  outage_cmd->add_option("--margin-start", study.margin_start_s, "No outage before the filter start + this [s]")
-      ->capture_default_str();
-  outage_cmd->add_option("--margin-end", study.margin_end_s, "No outage ending after the last GNSS epoch - this [s]")
-      ->capture_default_str();
+  CLI::Option* study_config = outage_cmd->add_option("config", study.config_path, "Run config (YAML; not with --merge)")
+                                   ->check(CLI::ExistingFile);
+  // The study's parameters: with --merge they come from the shards, so giving them is a usage error.
+  std::vector<CLI::Option*> study_parameters = {
+      study_config,
+      outage_cmd->add_option("--lengths,-l", study.lengths_s, "Outage lengths [s], comma separated")
+          ->delimiter(',')
+          ->capture_default_str(),
+      outage_cmd->add_option("--runs,-n", study.runs, "Placements per length, spread over the run")
+          ->capture_default_str(),
+      outage_cmd->add_option("--threads,-j", study.threads, "Worker threads (0 = one per core)")->capture_default_str(),
+      outage_cmd->add_option("--estimators,-e", study.estimators, "Comma separated (default: all but ins)")
+          ->delimiter(','),
+      outage_cmd->add_option("--reference,-r", study.reference_path, "As for compare (default: the withheld GNSS epochs)")
+          ->check(CLI::ExistingFile),
+      outage_cmd->add_option("--margin-start", study.margin_start_s, "No outage before the filter start + this [s]")
+          ->capture_default_str(),
+      outage_cmd->add_option("--margin-end", study.margin_end_s, "No outage ending after the last GNSS epoch - this [s]")
+          ->capture_default_str(),
+      outage_cmd->add_option("--shard", study.shard,
+                             "K/N: run only placements i with i mod N = K-1 and write them for --merge (1 <= K <= N)")};
+  outage_cmd->add_option("--out,-o", study.out_dir,
+                         "Output directory (default: <config output_dir>/outage, with --shard .../shard_K_of_N; "
+                         "required with --merge)");
+  CLI::Option* study_merge = outage_cmd->add_option(
+      "--merge", study.merge_dirs, "Merge the directories of the N shard runs into the whole study's outputs");
+  for (CLI::Option* o : study_parameters) study_merge->excludes(o);
   outage_cmd->add_flag("--quiet,-q", study.quiet, "No progress lines on stderr");
   outage_cmd->add_flag("--no-plots", study_no_plots, "Do not call the plot script");
 

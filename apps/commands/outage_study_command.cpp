@@ -9,10 +9,10 @@
 #include <ostream>
 #include <thread>
 
-#include "commands/compare_outputs.h"
 #include "commands/compare_progress.h"
-#include "commands/output_paths.h"
-#include "tandem/io/text_file.h"
+#include "commands/outage_merge.h"
+#include "commands/outage_shard_files.h"
+#include "commands/outage_study_outputs.h"
 
 namespace tandem::app {
 namespace {
@@ -43,30 +43,11 @@ Status runPlacement(const CompareCase& base, const eval::Reference& reference,
   return Ok{};
 }
 
-std::string jsonString(const std::string& text) {
-  std::string s = "\"";
-  for (const char ch : text) {
-    if (ch == '"' || ch == '\\') s += '\\';
-    s += ch;
-  }
-  return s + "\"";
-}
-
-std::string runJsonText(const std::string& title, const std::vector<std::string>& estimators) {
-  std::string s = "{\n  \"title\": " + jsonString(title) + ",\n  \"estimators\": [";
-  for (std::size_t i = 0; i < estimators.size(); ++i) {
-    const EstimatorInfo* info = findEstimator(estimators[i]);
-    s += std::string(i ? ", " : "") + "{\"name\": \"" + estimators[i] + "\", \"color\": \"" +
-         (info ? info->color : "#000000") + "\"}";
-  }
-  return s + "]\n}\n";
-}
-
 }  // namespace
 
 Result<StudyResult> runOutageStudy(const CompareCase& base, const eval::Reference& reference,
                                    const std::vector<std::string>& estimators, const OutageStudyOptions& options,
-                                   std::ostream* progress) {
+                                   std::ostream* progress, const Shard& shard) {
   if (base.inputs.gnss.empty()) return Error{"no GNSS epochs"};
   auto setup = filterSetup(base.config, base.inputs);
   if (!setup) return setup.error();
@@ -75,19 +56,23 @@ Result<StudyResult> runOutageStudy(const CompareCase& base, const eval::Referenc
   study.last_usable = base.inputs.gnss.back().t.plusSeconds(-options.margin_end_s);
   study.placements = eval::studyPlacements(options.lengths_s, options.runs, study.first_usable, study.last_usable);
   if (study.placements.empty()) return Error{"no outage length fits in the usable span of the run"};
+  for (std::size_t i = 0; i < study.placements.size(); ++i) {
+    if (shard.holds(i)) study.run_indices.push_back(i);
+  }
+  const std::vector<std::size_t>& todo = study.run_indices;
   const std::size_t n_est = estimators.size();
-  study.results.resize(study.placements.size() * n_est);
-  std::vector<Status> status(study.placements.size(), Ok{});
+  study.results.resize(todo.size() * n_est);
+  std::vector<Status> status(todo.size(), Ok{});
   std::atomic<std::size_t> next{0}, done{0};
   Progress bar(progress, "tandem outage: placements", 1.0, 5.0);
   const auto worker = [&]() {
-    for (std::size_t j = next++; j < study.placements.size(); j = next++) {
-      status[j] = runPlacement(base, reference, estimators, study.placements[j], &study.results[j * n_est]);
-      bar.update(static_cast<double>(++done) / static_cast<double>(study.placements.size()));
+    for (std::size_t j = next++; j < todo.size(); j = next++) {
+      status[j] = runPlacement(base, reference, estimators, study.placements[todo[j]], &study.results[j * n_est]);
+      bar.update(static_cast<double>(++done) / static_cast<double>(todo.size()));
     }
   };
   int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(study.placements.size())));
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(todo.size())));
   std::vector<std::thread> pool;
   for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
   worker();
@@ -95,7 +80,7 @@ Result<StudyResult> runOutageStudy(const CompareCase& base, const eval::Referenc
   for (std::size_t j = 0; j < status.size(); ++j) {
     if (!status[j]) {
       char at[64];
-      std::snprintf(at, sizeof at, "%.3f", study.placements[j].interval.t0.seconds());
+      std::snprintf(at, sizeof at, "%.3f", study.placements[todo[j]].interval.t0.seconds());
       return Error{"placement at " + std::string(at) + " s: " + status[j].error().message};
     }
   }
@@ -103,12 +88,36 @@ Result<StudyResult> runOutageStudy(const CompareCase& base, const eval::Referenc
   return study;
 }
 
+namespace {
+
+// The shard's manifest: the study's parameters, K/N, and this run's wall time.
+Result<ShardManifest> shardManifest(const OutageStudyOptions& options, const eval::Reference& reference,
+                                    const std::vector<std::string>& estimators, const StudyResult& study,
+                                    const Shard& shard, double wall_s) {
+  auto fingerprint = fileFingerprint(options.config_path);
+  if (!fingerprint) return fingerprint.error();
+  return ShardManifest{options.config_path, fingerprint.value(), options.reference_path, reference.description,
+                       options.lengths_s, options.runs, options.margin_start_s, options.margin_end_s, estimators,
+                       study.first_usable, study.last_usable, study.placements.size(), shard, wall_s};
+}
+
+}  // namespace
+
 int outageStudyCommand(const OutageStudyOptions& options, std::ostream& out, std::ostream& err) {
+  if (!options.merge_dirs.empty()) return outageMergeCommand(options, out, err);
   const std::string tag = "tandem outage";
   const auto fail = [&](int code, const std::string& message) {
     err << tag << ": " << message << "\n";
     return code;
   };
+  if (options.config_path.empty()) return fail(2, "a config is required (or --merge DIR... to merge shards)");
+  Shard shard;
+  if (!options.shard.empty()) {
+    auto parsed = parseShard(options.shard);
+    if (!parsed) return fail(2, parsed.error().message);
+    shard = parsed.value();
+  }
+  const bool sharded = !options.shard.empty();
   auto names = resolveEstimators(options.estimators, {"ins"});
   if (!names) return fail(2, names.error().message + " (ins has no GNSS to lose: leave it out)");
   // Each placement is a whole run of every estimator: beyond 10000 a typo, not a study.
@@ -125,41 +134,31 @@ int outageStudyCommand(const OutageStudyOptions& options, std::ostream& out, std
   auto reference = loadReference(options.reference_path, c.value());
   if (!reference) return fail(1, reference.error().message);
   std::string dir = options.out_dir;
-  if (dir.empty()) dir = (fs::path(c.value().config.output_dir.empty() ? "out" : c.value().config.output_dir) / "outage").string();
-  std::vector<std::string> inputs = {options.config_path, c.value().config.imu.file, c.value().config.gnss->file};
-  std::vector<std::string> paths;
-  for (const char* name : {"outage_study.csv", "outage_study.md", "outage_placements.csv", "outage_run.json"}) {
-    auto p = outputPath(dir, name, inputs);
-    if (!p) return fail(1, p.error().message);
-    paths.push_back(p.value());
+  if (dir.empty()) {
+    dir = (fs::path(c.value().config.output_dir.empty() ? "out" : c.value().config.output_dir) / "outage").string();
+    if (sharded) dir += "/shard_" + std::to_string(shard.index) + "_of_" + std::to_string(shard.count);
   }
+  std::vector<std::string> inputs = {options.config_path, c.value().config.imu.file, c.value().config.gnss->file};
+  auto paths = sharded ? shardOutputPaths(dir, inputs) : studyOutputPaths(dir, inputs);
+  if (!paths) return fail(1, paths.error().message);
   const auto t0 = std::chrono::steady_clock::now();
-  auto study = runOutageStudy(c.value(), reference.value(), names.value(), options, options.quiet ? nullptr : &err);
+  auto study =
+      runOutageStudy(c.value(), reference.value(), names.value(), options, options.quiet ? nullptr : &err, shard);
   if (!study) return fail(1, study.error().message);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const StudyResult& s = study.value();
-  char notes[600];
-  std::snprintf(notes, sizeof notes,
-                "Config `%s`; reference: %s. %zu placements (%d per length), each one run of every estimator with "
-                "one outage withheld, t0 spread evenly over %.1f-%.1f s (GPS s of week): from %.0f s after the "
-                "filter's start to %.0f s before the last GNSS epoch. Wall time %.1f s.",
-                options.config_path.c_str(), reference.value().description.c_str(), s.placements.size(), options.runs,
-                s.first_usable.seconds(), s.last_usable.seconds(), options.margin_start_s, options.margin_end_s,
-                elapsed);
-  const std::string md = eval::studySummaryMarkdown(s.summary, "tandem outage: bridging study", notes);
-  Status st = io::writeTextFile(paths[0], eval::studySummaryCsv(s.summary));
-  if (st) st = io::writeTextFile(paths[1], md);
-  if (st) st = io::writeTextFile(paths[2], eval::studyPlacementsCsv(s.results));
-  if (st) st = io::writeTextFile(paths[3], runJsonText("bridging study: " + options.config_path, names.value()));
-  if (!st) return fail(1, st.error().message);
-  out << md.substr(md.find("| outage length")) << "\n";
-  if (options.plots) {
-    const PlotOutcome plots = runPlotScript("plot_outage.py", dir);
-    (plots.ok ? out : err) << tag << ": " << plots.note << "\n";
-    for (const std::string& f : plots.files) out << "plot:    " << (fs::path(dir) / f).string() << "\n";
+  if (sharded) {
+    auto manifest = shardManifest(options, reference.value(), names.value(), s, shard, elapsed);
+    const Status written = manifest ? writeShardFiles(paths.value(), manifest.value(), s) : Status(manifest.error());
+    if (!written) return fail(1, written.error().message);
+    out << tag << ": shard " << options.shard << ": " << s.run_indices.size() << " of " << s.placements.size()
+        << " placements in " << paths.value()[0] << " (merge with tandem outage --merge)\n";
+    return 0;
   }
-  out << "table:   " << paths[1] << " (and " << paths[0] << ", every placement in " << paths[2] << ")\n";
-  return 0;
+  const StudyRecord record{options.config_path, reference.value().description, options.runs, options.margin_start_s,
+                           options.margin_end_s, names.value(), s.first_usable, s.last_usable, s.placements.size(),
+                           s.results, elapsed, 1};
+  return writeStudyOutputs(record, paths.value(), options.plots, out, err);
 }
 
 }  // namespace tandem::app

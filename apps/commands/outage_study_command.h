@@ -7,6 +7,10 @@
 // maximum horizontal error inside the outage. Placements run in parallel
 // (std::thread); each writes only its own slot, so the results do not depend
 // on the number of threads.
+//
+// --shard K/N runs only the placements whose index i (in studyPlacements
+// order) has i mod N == K - 1 and writes them exactly (outage_shards.h);
+// --merge DIR... turns N such directories into the outputs of the whole study.
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -29,20 +33,32 @@ struct OutageStudyOptions {
   double margin_end_s = 10.0;             // nor ending later than this before the last GNSS epoch
   bool quiet = false;
   bool plots = true;
+  std::string shard;                      // "K/N": only the K-th of N slices of the placements ("" = all)
+  std::vector<std::string> merge_dirs;    // shard directories to merge (no config then)
+};
+
+// The K-th (1-based) of N disjoint slices of the placements: index i belongs to it when i mod N == K - 1.
+struct Shard {
+  int index = 1;
+  int count = 1;
+  bool holds(std::size_t placement) const {
+    return placement % static_cast<std::size_t>(count) == static_cast<std::size_t>(index - 1);
+  }
 };
 
 int outageStudyCommand(const OutageStudyOptions& options, std::ostream& out, std::ostream& err);
 
 struct StudyResult {
-  std::vector<eval::Placement> placements;
-  std::vector<eval::PlacementResult> results;  // placement-major, estimators in the given order
+  std::vector<eval::Placement> placements;     // every placement of the study
+  std::vector<std::size_t> run_indices;        // those run (the shard's; all without one), ascending
+  std::vector<eval::PlacementResult> results;  // placement-major over run_indices, estimators in the given order
   std::vector<eval::LengthSummary> summary;
   Timestamp first_usable, last_usable;
 };
 
-// The study in memory on a case loaded without outages.
+// The study (or one shard of it) in memory on a case loaded without outages.
 Result<StudyResult> runOutageStudy(const CompareCase& base, const eval::Reference& reference,
                                    const std::vector<std::string>& estimators, const OutageStudyOptions& options,
-                                   std::ostream* progress);
+                                   std::ostream* progress, const Shard& shard = {});
 
 }  // namespace tandem::app
