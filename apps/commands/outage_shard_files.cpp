@@ -207,6 +207,7 @@ Status writeShardFiles(const std::vector<std::string>& paths, const ShardManifes
 
 Result<ShardFiles> readShardDirectory(const std::string& dir) {
   std::error_code ec;
+  if (!fs::exists(dir, ec)) return fileError(dir, 0, "no such directory");
   if (!fs::is_directory(dir, ec)) return fileError(dir, 0, "not a directory");
   const std::string manifest_path = (fs::path(dir) / kShardManifestName).string();
   const std::string rows_path = (fs::path(dir) / kShardRowsName).string();

@@ -57,6 +57,11 @@ TEST(CliProcess, UsageErrorsExitTwo) {
       {"compare", config, "--series-rate", "x"},   // not a number
       {"eval", "a", "b", "c"},                     // extra positionals
       {"calib"},                                   // missing sub-subcommand
+      {"outage", config, "--shard", "5/4"},        // K > N
+      {"outage", config, "--shard", "0/4"},        // K < 1
+      {"outage", "--merge", "a", "--runs", "3"},   // study parameters come from the shards
+      {"outage", "--merge", "a", "b"},             // no --out
+      {"outage"},                                  // neither a config nor --merge
   };
   for (const auto& args : usage) {
     std::string line;
