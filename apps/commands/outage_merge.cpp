@@ -32,7 +32,9 @@ std::string studyDifference(const ShardManifest& a, const ShardManifest& b) {
   if (a.runs != b.runs) return differs("runs", std::to_string(a.runs), std::to_string(b.runs));
   if (a.margin_start_s != b.margin_start_s || a.margin_end_s != b.margin_end_s) return "the margins differ";
   if (a.estimators != b.estimators) return differs("estimators", list(a.estimators), list(b.estimators));
-  if (a.first_usable != b.first_usable || a.last_usable != b.last_usable) return "the usable span differs (other data?)";
+  if (a.first_usable != b.first_usable || a.last_usable != b.last_usable) {
+    return "the usable span differs (other data?)";
+  }
   if (a.placements != b.placements) return "the number of placements differs";
   if (a.shard.count != b.shard.count) {
     return differs("N (shards)", std::to_string(a.shard.count), std::to_string(b.shard.count));
@@ -102,8 +104,8 @@ Result<StudyRecord> assembleStudy(const std::vector<std::string>& dirs) {
   const std::vector<eval::Placement> placements =
       eval::studyPlacements(first.lengths_s, first.runs, first.first_usable, first.last_usable);
   if (placements.size() != first.placements) {
-    return Error{dirs[0] + ": " + std::to_string(first.placements) + " placements in the manifest, its parameters give " +
-                 std::to_string(placements.size())};
+    return Error{dirs[0] + ": " + std::to_string(first.placements) +
+                 " placements in the manifest, its parameters give " + std::to_string(placements.size())};
   }
   StudyRecord study{first.config_path, first.reference_description, first.runs, first.margin_start_s,
                     first.margin_end_s, first.estimators, first.first_usable, first.last_usable,
