@@ -4,6 +4,7 @@
 // at that GNSS epoch with the composite yaw and its std, so the main filter
 // never runs linearized about a large heading error (docs/ekf.md#any-start).
 #include <cmath>
+#include <deque>
 #include <sstream>
 
 #include "alignment_detail.h"
@@ -27,7 +28,10 @@ double velocityStd(const std::vector<GnssEpoch>& gnss, std::size_t i) {
   }
   const double dt = secondsBetween(gnss[i - 1].t, gnss[i + 1].t);
   const double pos_std = std::max(gnss[i - 1].pos_std_n.head<2>().maxCoeff(), gnss[i + 1].pos_std_n.head<2>().maxCoeff());
-  return pos_std > 0.0 ? std::sqrt(2.0) * pos_std / dt : 0.3;
+  // Consecutive fixes' errors are strongly correlated (a 10 Hz receiver's track is smooth at the
+  // decimetre level while its stated std is metres): independent errors would overstate the differenced
+  // velocity's std many times over, so it is capped at 0.5 m/s.
+  return pos_std > 0.0 ? std::min(std::sqrt(2.0) * pos_std / dt, 0.5) : 0.3;
 }
 
 // Level attitude (yaw 0) at the start: from the static levelling, or from the
@@ -88,7 +92,11 @@ Result<AlignmentResult> alignByYawGsf(const imu::ImuLog& log, const std::vector<
   o.p_b_a_b = options.p_b_a_b;
   o.lat = gnss[k0].p_llh.x();
   if (levelled) o.settle_s = 0.0;
-  if (!levelled) o.yaw_psd += options.gyro_bias_std * options.gyro_bias_std * 30.0;
+  // After a static start the mean gyro is the bias estimate (residual ~ ARW / sqrt(T)); else the prior.
+  if (!levelled && options.gyro_bias_std > 0.0) o.yaw_bias_std = options.gyro_bias_std;
+  if (levelled) o.yaw_bias_std = 0.1 * o.yaw_bias_std;
+  // The tilt loop's steady error is the horizontal gyro bias over its gain: keep it below 2 deg.
+  if (!levelled) o.tilt_gain = std::max(o.tilt_gain, options.gyro_bias_std / 0.035);
   const Timestamp t0 = gnss[k0].t;
   YawGsf gsf(o, startLevel(log, static_end, level, levelled), v0.head<2>());
 
@@ -107,18 +115,21 @@ Result<AlignmentResult> alignByYawGsf(const imu::ImuLog& log, const std::vector<
   result.heading_converged = false;
 
   Timestamp t_prev = t0;
-  Eigen::Vector3d v_prev = v0;
+  std::deque<std::pair<Timestamp, Eigen::Vector3d>> history{{t0, v0}};
   for (std::size_t k = k0 + 1; k < gnss.size(); ++k) {
     const auto v = gnssVelocity(gnss, k);
     if (!v || gnss[k].t <= t_prev) continue;
     if (gnss[k].t > log.back().t) break;
-    const double dt = secondsBetween(t_prev, gnss[k].t);
-    // The mean acceleration over the interval drives the tilt correction within it.
-    gsf.setAcceleration(dt <= 3.0 ? Eigen::Vector3d((*v - v_prev) / dt) : Eigen::Vector3d::Zero());
+    // The mean acceleration over the last >= 1 s drives the tilt correction (at 10 Hz one interval's
+    // velocity difference is mostly the fixes' noise divided by 0.1 s).
+    history.emplace_back(gnss[k].t, *v);
+    while (history.size() > 2 && secondsBetween(history[1].first, gnss[k].t) >= 1.0) history.pop_front();
+    const double span = secondsBetween(history.front().first, gnss[k].t);
+    gsf.setAcceleration(span > 0.0 && span <= 3.0 ? Eigen::Vector3d((*v - history.front().second) / span)
+                                                  : Eigen::Vector3d::Zero());
     propagate(gsf, log, next, t_prev, gnss[k].t);
     gsf.update(v->head<2>(), velocityStd(gnss, k));
     t_prev = gnss[k].t;
-    v_prev = *v;
     if (gsf.updates() >= options.gsf_min_updates && gsf.yawVariance() < options.gsf_yaw_std * options.gsf_yaw_std) {
       fill(k, *v);
       result.heading_converged = true;

@@ -30,6 +30,7 @@ YawGsf::YawGsf(const YawGsfOptions& options, const Eigen::Quaterniond& q_level, 
     m.P.setZero();
     m.P(0, 0) = m.P(1, 1) = 0.5 * 0.5;
     m.P(2, 2) = 0.25 * spacing * spacing;
+    m.P(3, 3) = options_.yaw_bias_std * options_.yaw_bias_std;
   }
 }
 
@@ -46,26 +47,33 @@ void YawGsf::predict(const imu::ImuSample& s) {
   const Eigen::Quaterniond q_body = quatExp(dtheta);
   const Eigen::Vector3d f_pred = a_n_ - g_n_;
   const Eigen::Vector3d f_pred_unit = f_pred.normalized();
-  const Eigen::Matrix3d Q = Eigen::Vector3d(options_.accel_psd * dt, options_.accel_psd * dt, options_.yaw_psd * dt)
-                                .asDiagonal();
+  const Eigen::Matrix4d Q =
+      Eigen::Vector4d(options_.accel_psd * dt, options_.accel_psd * dt, options_.yaw_psd * dt, options_.yaw_bias_psd * dt)
+          .asDiagonal();
   q_carried_ = (q_earth * q_carried_ * q_body).normalized();
+  const double tilt_integral_gain = 0.25 * options_.tilt_gain * options_.tilt_gain;
   for (Model& m : models_) {
     const Eigen::Vector3d dv_n = m.q_n_b * s.dv_b;
     // Covariance first (F at the prior yaw), then the state.
-    Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+    Eigen::Matrix4d F = Eigen::Matrix4d::Identity();
     F(0, 2) = -dv_n.y();
     F(1, 2) = dv_n.x();
+    F(2, 3) = -dt;
     m.P = F * m.P * F.transpose() + Q;
     m.v_ne += dv_n.head<2>();
     // Tilt correction: rotate the measured specific force (nav axes) towards the
     // one the GNSS acceleration predicts, about a horizontal axis only.
-    Eigen::Vector3d correction = Eigen::Vector3d::Zero();
+    Eigen::Vector3d tilt_error = Eigen::Vector3d::Zero();
     const double f_norm = dv_n.norm() / dt;
     if (f_norm > 1e-6) {
-      correction = (dv_n / (f_norm * dt)).cross(f_pred_unit) * (tilt_gain * dt);
-      correction.z() = 0.0;
+      tilt_error = (dv_n / (f_norm * dt)).cross(f_pred_unit);
+      tilt_error.z() = 0.0;
     }
-    m.q_n_b = (quatExp(correction) * q_earth * m.q_n_b * q_body).normalized();
+    m.tilt_rate_bias -= tilt_integral_gain * (m.q_n_b.conjugate() * tilt_error) * dt;
+    Eigen::Vector3d correction = tilt_error * (tilt_gain * dt);
+    correction.z() = -m.yaw_bias * dt;  // the estimated vertical rate bias
+    const Eigen::Quaterniond q_body_k = quatExp(Eigen::Vector3d(dtheta - m.tilt_rate_bias * dt));
+    m.q_n_b = (quatExp(correction) * q_earth * m.q_n_b * q_body_k).normalized();
   }
 }
 
@@ -79,11 +87,12 @@ void YawGsf::update(const Eigen::Vector2d& v_ne, double vel_std) {
     const Eigen::Vector2d y = v_ne - h;
     const Eigen::Matrix2d S = m.P.topLeftCorner<2, 2>() + R;
     const Eigen::Matrix2d S_inv = S.inverse();
-    const Eigen::Matrix<double, 3, 2> K = m.P.leftCols<2>() * S_inv;
-    const Eigen::Vector3d dx = K * y;
+    const Eigen::Matrix<double, 4, 2> K = m.P.leftCols<2>() * S_inv;
+    const Eigen::Vector4d dx = K * y;
     m.v_ne += dx.head<2>();
-    m.q_n_b = (quatExp(Eigen::Vector3d(0.0, 0.0, dx.z())) * m.q_n_b).normalized();
-    Eigen::Matrix3d IKH = Eigen::Matrix3d::Identity();
+    m.q_n_b = (quatExp(Eigen::Vector3d(0.0, 0.0, dx[2])) * m.q_n_b).normalized();
+    m.yaw_bias += dx[3];
+    Eigen::Matrix4d IKH = Eigen::Matrix4d::Identity();
     IKH.leftCols<2>() -= K;
     m.P = IKH * m.P * IKH.transpose() + K * R * K.transpose();  // Joseph form
     if (elapsed_ >= options_.settle_s) m.log_weight += -0.5 * y.dot(S_inv * y) - 0.5 * std::log(S.determinant());
@@ -105,6 +114,15 @@ void YawGsf::update(const Eigen::Vector2d& v_ne, double vel_std) {
 }
 
 double YawGsf::yawChangeSinceStart() const { return wrapPi(yawOf(q_carried_) - yawOf(q_start_)); }
+
+double YawGsf::yawRateBias() const {
+  return models_[static_cast<std::size_t>(std::max_element(weights_.begin(), weights_.end()) - weights_.begin())].yaw_bias;
+}
+
+double YawGsf::yawRateBiasStd() const {
+  const auto best = std::max_element(weights_.begin(), weights_.end()) - weights_.begin();
+  return std::sqrt(models_[static_cast<std::size_t>(best)].P(3, 3));
+}
 
 double YawGsf::yaw() const {
   double s = 0.0, c = 0.0;

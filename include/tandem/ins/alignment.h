@@ -44,8 +44,8 @@ struct AlignmentOptions {
   int gsf_models = 8;                // yaw hypotheses of the Gaussian-sum estimator
   double gsf_yaw_std = 0.08726646259971647;  // [rad] (5 deg) heading std at which the estimators start
   int gsf_min_updates = 5;           // GNSS velocity updates before a converged heading is trusted
-  // [rad/s] the gyros' prior bias std (imu.noise): without a static start to estimate the bias,
-  // the heading estimator's yaw random walk covers it growing over 30 s (psd = std^2 x 30 s).
+  // [rad/s] the gyros' prior bias std (imu.noise; 0 = 0.01): without a static start to estimate
+  // the bias, the heading estimator's vertical-rate bias state starts with it.
   double gyro_bias_std = 0.0;
   double max_static_speed = 0.2;     // [m/s] GNSS speed below which the vehicle counts as static
   double max_static_duration = 60.0;  // [s] of the static start used for levelling

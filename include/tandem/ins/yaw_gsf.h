@@ -4,10 +4,13 @@
 //
 // A bank of N small EKFs, one per yaw hypothesis spread over the circle
 // (model k starts at yaw -pi + (k + 1/2) 2 pi / N with std pi / N). Each model
-// carries its own attitude q_n_b (gyro-propagated, with a slow tilt correction
-// towards the GNSS-derived specific force) and a 3-state EKF x = [v_N, v_E, yaw]:
-//   predict (per IMU sample):  v_NE += (C_n_b dv_b)_NE,
-//                              F = [1 0 -dv_E; 0 1 dv_N; 0 0 1], Q = diag(q_v, q_v, q_yaw) dt
+// carries its own attitude q_n_b (gyro-propagated, with a slow proportional-integral
+// tilt correction towards the GNSS-derived specific force, Mahony et al. 2008, critically
+// damped: k_i = k_p^2 / 4, so a horizontal gyro bias is learnt) and a 4-state EKF x = [v_N, v_E, yaw, b]
+// with b the bias of the rate about the vertical (an uncalibrated gyro's turn-on bias):
+//   predict (per IMU sample):  v_NE += (C_n_b dv_b)_NE, yaw -= b dt,
+//                              F = [1 0 -dv_E 0; 0 1 dv_N 0; 0 0 1 -dt; 0 0 0 1],
+//                              Q = diag(q_v, q_v, q_yaw, q_b) dt
 //   update (per GNSS epoch):   z = v_NE at the antenna, H = [I_2 0],
 //                              h = v_NE + (C_n_b (w_ib_b x l_b))_NE.
 // Each model's weight is multiplied by its innovation likelihood N(y; 0, S);
@@ -28,7 +31,9 @@ struct YawGsfOptions {
   int models = 8;
   double tilt_gain = 0.1;          // [1/s] tilt correction towards the GNSS-derived specific force
   double accel_psd = 0.05;         // [m^2/s^3] each model's velocity process noise (tilt, vibration)
-  double yaw_psd = 1e-4;           // [rad^2/s] each model's yaw random walk (gyro bias)
+  double yaw_psd = 1e-5;           // [rad^2/s] each model's yaw random walk (rate noise)
+  double yaw_bias_std = 0.01;      // [rad/s] prior std of the vertical rate bias
+  double yaw_bias_psd = 1e-8;      // [rad^2/s^3] its random walk
   double min_vel_std = 0.1;        // [m/s] floor on the GNSS velocity std
   // A start in motion has its tilt from a mean specific force that holds the acceleration:
   // for settle_s the tilt gain is settle_tilt_gain and the weights are not updated (the
@@ -60,6 +65,9 @@ class YawGsf {
   // Yaw rotation from the start to now by the gyros alone (no correction):
   // the heading at the start is yaw() minus this (a static start's heading).
   double yawChangeSinceStart() const;
+  // The heaviest model's vertical rate bias estimate [rad/s] and its std.
+  double yawRateBias() const;
+  double yawRateBiasStd() const;
   int updates() const { return updates_; }
   const std::vector<double>& weights() const { return weights_; }
 
@@ -67,7 +75,9 @@ class YawGsf {
   struct Model {
     Eigen::Quaterniond q_n_b;
     Eigen::Vector2d v_ne;
-    Eigen::Matrix3d P;
+    Eigen::Matrix4d P;
+    double yaw_bias = 0.0;  // [rad/s]
+    Eigen::Vector3d tilt_rate_bias = Eigen::Vector3d::Zero();  // [rad/s] body, the tilt loop's integral
     double log_weight = 0.0;
   };
   YawGsfOptions options_;
