@@ -13,6 +13,7 @@
 #include "tandem/core/rotation.h"
 #include "tandem/core/units.h"
 #include "tandem/eval/outages.h"
+#include "tandem/io/calibration_config.h"
 #include "tandem/io/config.h"
 #include "tandem/io/estimator_config.h"
 #include "tandem/io/smoother_config.h"
@@ -107,6 +108,8 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
   if (auto smoother_config = io::loadSmootherConfig(config.value()); !smoother_config) {
     return fail(1, smoother_config.error().message);
   }
+  auto calibrate_config = io::loadCalibrateConfig(config.value());
+  if (!calibrate_config) return fail(1, calibrate_config.error().message);
   if (Status st = checkOutageSpecs(options.periodic_outages, options.outages_at); !st) {
     return fail(2, st.error().message);
   }
@@ -126,7 +129,7 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
   const auto path_of = [&](const std::string& name) -> Result<std::string> {
     auto path = outputPath(out_dir, name, input_files);
     if (path && std::find(trajectories.begin(), trajectories.end(), path.value()) == trajectories.end() &&
-        name != "ekf_innovations.csv") {
+        name != "ekf_innovations.csv" && std::filesystem::path(name).extension() == ".csv") {
       trajectories.push_back(path.value());
     }
     return path;
@@ -146,6 +149,10 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     }
     if (name == "window_rt") wanted[0].second = &smoother_outputs.window_rt_path;
     if (name == "batch") wanted[0].second = &smoother_outputs.batch_path;
+    if (name == "batch" && calibrate_config.value().any()) {
+      wanted.emplace_back("calibration.yaml", &smoother_outputs.calibration_path);
+      wanted.emplace_back("calibrated_config.yaml", &smoother_outputs.calibrated_config_path);
+    }
     for (const auto& [file, target] : wanted) {
       auto path = path_of(file);
       if (!path) return fail(1, path.error().message);
@@ -187,7 +194,8 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
   if (!so.window_path.empty() || !so.window_rt_path.empty() || !so.batch_path.empty()) {
     Status status = runSmootherEstimators(config.value(), inputs.value(), so, out);
     if (!status) return fail(1, "smoother: " + status.error().message);
-    for (const std::string& p : {so.window_path, so.window_rt_path, so.batch_path}) {
+    for (const std::string& p : {so.window_path, so.window_rt_path, so.batch_path, so.calibration_path,
+                                 so.calibrated_config_path}) {
       if (!p.empty()) out << "wrote " << p << "\n";
     }
   }

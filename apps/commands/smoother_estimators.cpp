@@ -9,7 +9,10 @@
 #include <ostream>
 #include <sstream>
 
+#include <filesystem>
+
 #include "commands/estimate_columns.h"
+#include "tandem/io/calibration_config.h"
 #include "tandem/io/smoother_config.h"
 #include "tandem/io/trajectory_io.h"
 #include "tandem/smoother/batch.h"
@@ -101,6 +104,86 @@ std::string batchSummary(const smoother::BatchStats& st, double seconds) {
   return s.str();
 }
 
+// The window has no calibration (the batch's): its options without it.
+smoother::SmootherOptions withoutCalibration(smoother::SmootherOptions o) {
+  o.calibrate = smoother::CalibrationOptions{};
+  return o;
+}
+
+io::CalibrationEstimates calibrationEstimates(const smoother::CalibrationResult& c) {
+  io::CalibrationEstimates e;
+  e.estimator = "batch";
+  if (c.time_offset) {
+    e.time_offset_s = c.time_offset_s;
+    e.time_offset_std_s = c.timeOffsetStd();
+    e.time_offset_prior_std_s = c.time_offset_prior_std_s;
+  }
+  e.time_offset_prior_s = c.time_offset_prior_s;
+  if (c.lever_arm) {
+    e.lever_arm_m = c.lever_arm_m;
+    e.lever_arm_std_m = c.leverArmStd();
+  }
+  e.lever_arm_prior_m = c.lever_arm_prior_m;
+  e.lever_arm_prior_std_m = c.lever_arm_prior_std_m;
+  return e;
+}
+
+// "calibration: time offset ... s +- ... (moved ... from the prior ...); lever arm ...".
+std::string calibrationSummary(const smoother::CalibrationResult& c) {
+  std::ostringstream s;
+  s.precision(4);
+  s << "calibration (batch):";
+  if (!c.covariance_ok) s << " [ceres::Covariance failed: std unknown]";
+  if (c.time_offset) {
+    const double sd = c.timeOffsetStd();
+    s << " time offset " << c.time_offset_s << " s +- " << sd << " (moved "
+      << c.time_offset_s - c.time_offset_prior_s << " s from the prior "
+      << c.time_offset_prior_s << " +- " << c.time_offset_prior_std_s << ", "
+      << io::observabilityNote(sd, c.time_offset_prior_std_s) << ")";
+  }
+  if (c.lever_arm) {
+    const Eigen::Vector3d sd = c.leverArmStd();
+    const Eigen::Vector3d moved = c.lever_arm_m - c.lever_arm_prior_m;
+    const auto vec = [&s](const Eigen::Vector3d& v) {
+      s << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+    };
+    s << (c.time_offset ? ";" : "") << " lever arm ";
+    vec(c.lever_arm_m);
+    s << " m +- ";
+    vec(sd);
+    s << " (moved ";
+    vec(moved);
+    s << " m from the prior ";
+    vec(c.lever_arm_prior_m);
+    s << " +- " << c.lever_arm_prior_std_m << "; x/y/z "
+      << io::observabilityNote(sd.x(), c.lever_arm_prior_std_m) << "/"
+      << io::observabilityNote(sd.y(), c.lever_arm_prior_std_m) << "/"
+      << io::observabilityNote(sd.z(), c.lever_arm_prior_std_m) << ")";
+  }
+  s << " in " << c.covariance_s << " s of covariance";
+  return s.str();
+}
+
+// calibration.yaml and calibrated_config.yaml: both or neither.
+Status writeCalibrationOutputs(const io::RunConfig& config, const smoother::CalibrationResult& c,
+                               const SmootherOutputs& outputs) {
+  if (!c.covariance_ok) {
+    return Error{"batch: the calibration's covariance (ceres::Covariance) failed: "
+                 "calibration.yaml not written"};
+  }
+  const io::CalibrationEstimates e = calibrationEstimates(c);
+  if (Status st = io::writeRunConfig(outputs.calibrated_config_path, io::calibratedConfig(config, e));
+      !st) {
+    return st;
+  }
+  if (Status st = io::writeCalibrationFile(outputs.calibration_path, e); !st) {
+    std::error_code ignored;
+    std::filesystem::remove(outputs.calibrated_config_path, ignored);
+    return st;
+  }
+  return Ok{};
+}
+
 }  // namespace
 
 Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
@@ -145,6 +228,13 @@ Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
   o.window_s = sc.window_s;
   o.window_max_iterations = sc.window_max_iterations;
   o.window_function_tolerance = sc.window_function_tolerance;
+  auto cal = io::loadCalibrateConfig(config);
+  if (!cal) return cal.error();
+  o.calibrate.time_offset = cal.value().time_offset;
+  o.calibrate.lever_arm = cal.value().lever_arm;
+  o.calibrate.time_offset0 = config.imu.time_offset_s;
+  o.calibrate.time_offset_std = cal.value().time_offset_std;
+  o.calibrate.lever_arm_std = cal.value().lever_arm_std;
   return o;
 }
 
@@ -176,7 +266,7 @@ Status runSmootherEstimators(const io::RunConfig& config, const RunInputs& input
     }
     const smoother::OutputSink none = [](const ekf::FilterState&, const ekf::StateMatrix&) {};
     const smoother::WindowStats st =
-        smoother::runWindow(inputs.imu, inputs.gnss, start.state, start.P, o,
+        smoother::runWindow(inputs.imu, inputs.gnss, start.state, start.P, withoutCalibration(o),
                             lag ? csvSink(*lag, extra) : none, rt ? csvSink(*rt, extra) : none);
     if (!st.failure.empty()) return Error{"window: " + st.failure + "; nothing written"};
     if (lag) {
@@ -195,8 +285,20 @@ Status runSmootherEstimators(const io::RunConfig& config, const RunInputs& input
     auto w = open(outputs.batch_path);
     if (!w) return w.error();
     smoother::emitBatchOutput(r, csvSink(w.value(), extra));
-    if (Status s = w.value().commit(); !s) return s;
+    const bool calibration_files = r.calibration && !outputs.calibration_path.empty();
+    if (calibration_files) {
+      if (Status s = writeCalibrationOutputs(config, *r.calibration, outputs); !s) return s;
+    }
+    if (Status s = w.value().commit(); !s) {
+      if (calibration_files) {
+        std::error_code ignored;
+        std::filesystem::remove(outputs.calibration_path, ignored);
+        std::filesystem::remove(outputs.calibrated_config_path, ignored);
+      }
+      return s;
+    }
     out << "batch: " << batchSummary(r.stats, secondsSince(t0)) << "\n";
+    if (r.calibration) out << calibrationSummary(*r.calibration) << "\n";
   }
   return Ok{};
 }
@@ -215,7 +317,8 @@ Result<std::vector<EstimatorOutput>> runSmootherFamily(const EstimatorContext& c
     lag.trajectory.name = "window";
     rt.trajectory.name = "window_rt";
     const smoother::WindowStats st =
-        smoother::runWindow(context.inputs.imu, context.inputs.gnss, start.state, start.P, o,
+        smoother::runWindow(context.inputs.imu, context.inputs.gnss, start.state, start.P,
+                            withoutCalibration(o),
                             memorySink(lag.trajectory, context.keep_covariance),
                             memorySink(rt.trajectory, context.keep_covariance));
     if (!st.failure.empty()) return Error{"window: " + st.failure};
@@ -238,6 +341,7 @@ Result<std::vector<EstimatorOutput>> runSmootherFamily(const EstimatorContext& c
     smoother::emitBatchOutput(r, memorySink(b.trajectory, context.keep_covariance));
     b.run_time_s = secondsSince(t0);
     b.summary = batchSummary(r.stats, b.run_time_s);
+    if (r.calibration) b.summary += "; " + calibrationSummary(*r.calibration);
     for (const smoother::NodeSpec& n : r.schedule.nodes) {
       if (n.gnss_index >= 0) b.gnss_used.push_back(n.t);
     }

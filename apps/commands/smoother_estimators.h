@@ -24,6 +24,9 @@ struct SmootherOutputs {
   std::string window_path;     // "" = not wanted
   std::string window_rt_path;  // "" = not wanted
   std::string batch_path;      // "" = not wanted
+  // calibrate: (batch): the estimates and the config with them applied ("" = not wanted).
+  std::string calibration_path;
+  std::string calibrated_config_path;
 };
 
 Status runSmootherEstimators(const io::RunConfig& config, const RunInputs& inputs,

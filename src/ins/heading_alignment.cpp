@@ -42,6 +42,7 @@ Eigen::Quaterniond startLevel(const imu::ImuLog& log, Timestamp start, const Eig
 
 // Feeds the samples ending in (from, to] to the estimator (split at both ends).
 void propagate(YawGsf& gsf, const imu::ImuLog& log, std::size_t& next, Timestamp from, Timestamp to) {
+  if (to <= from) return;  // (e.g. a static end at t0: nothing to feed, and no split outside a sample)
   while (next < log.size()) {
     const imu::ImuSample& raw = log[next];
     const Timestamp begin = raw.t.plusSeconds(-raw.dt);

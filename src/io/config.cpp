@@ -17,9 +17,9 @@ namespace {
 
 namespace u = units;
 
-const std::vector<std::string> kTopKeys = {"imu", "gnss", "initial", "end_time_s", "output_dir",
-                                           "ekf", "smoother"};
-const std::vector<std::string> kReservedSections = {"ekf", "smoother"};
+const std::vector<std::string> kTopKeys = {"imu",        "gnss", "initial",  "end_time_s",
+                                           "output_dir", "ekf",  "smoother", "calibrate"};
+const std::vector<std::string> kReservedSections = {"ekf", "smoother", "calibrate"};
 const std::vector<std::string> kImuKeys = {"file", "format", "rate_hz", "mounting_rpy_deg",
                                            "time_offset_s", "noise"};
 const std::vector<std::string> kNoiseKeys = {

@@ -67,6 +67,51 @@ bool ceresCovariances(ChainGraph& graph, const SmootherOptions& options,
   return true;
 }
 
+// The calibration's estimate and its marginal covariance (ceres::Covariance over its blocks).
+CalibrationResult calibrationResult(ChainGraph& graph, const SmootherOptions& options) {
+  const CalibrationOptions& c = options.calibrate;
+  CalibrationResult r;
+  r.time_offset = c.time_offset;
+  r.lever_arm = c.lever_arm;
+  r.time_offset_s = graph.timeOffset();
+  r.time_offset_prior_s = c.time_offset0;
+  r.time_offset_prior_std_s = c.time_offset_std;
+  r.lever_arm_m = Eigen::Map<const Eigen::Vector3d>(graph.lever().data());
+  r.lever_arm_prior_m = options.p_b_a_b;
+  r.lever_arm_prior_std_m = c.lever_arm_std;
+  const auto t0 = std::chrono::steady_clock::now();
+  ceres::Covariance::Options o;
+  o.algorithm_type = ceres::SPARSE_QR;
+  o.num_threads = options.num_threads;
+  o.apply_loss_function = true;
+  ceres::Covariance covariance(o);
+  double* lever = graph.leverBlock();
+  double* offset = graph.timeOffsetBlock();
+  std::vector<std::pair<const double*, const double*>> blocks;
+  if (c.lever_arm) blocks.emplace_back(lever, lever);
+  if (c.time_offset) blocks.emplace_back(offset, offset);
+  if (c.lever_arm && c.time_offset) blocks.emplace_back(lever, offset);
+  if (covariance.Compute(blocks, &graph.problem())) {
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> ll;
+    Eigen::Matrix<double, 3, 1> lo;
+    double oo = 0.0;
+    bool ok = true;
+    if (c.lever_arm && (ok = covariance.GetCovarianceBlock(lever, lever, ll.data()))) {
+      r.covariance.topLeftCorner<3, 3>() = ll;
+    }
+    if (ok && c.time_offset && (ok = covariance.GetCovarianceBlock(offset, offset, &oo))) {
+      r.covariance(3, 3) = oo;
+    }
+    if (ok && c.lever_arm && c.time_offset && (ok = covariance.GetCovarianceBlock(lever, offset, lo.data()))) {
+      r.covariance.topRightCorner<3, 1>() = lo;
+      r.covariance.bottomLeftCorner<1, 3>() = lo.transpose();
+    }
+    r.covariance_ok = ok && r.covariance.allFinite();
+  }
+  r.covariance_s = secondsSince(t0);
+  return r;
+}
+
 }  // namespace
 
 std::vector<ekf::FilterState> deadReckonedNodes(const NodeSchedule& schedule,
@@ -224,6 +269,7 @@ BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
     }
   }
   stats.covariance_s = secondsSince(t_cov);
+  if (graph.calibrating()) result.calibration = calibrationResult(graph, options);
   return result;
 }
 

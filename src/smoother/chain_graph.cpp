@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 
+#include "tandem/core/antenna_model.h"
 #include "tandem/core/assert.h"
 #include "tandem/core/chi2.h"
 #include "tandem/geodesy/earth.h"
@@ -60,6 +61,31 @@ ChainGraph::ChainGraph(const SmootherOptions& options, const std::vector<GnssEpo
   }
   if (options.zupt_gate_probability > 0.0 && options.zupt_gate_probability < 1.0)
     zupt_gate_ = chi2Quantile(options.zupt_gate_probability, 3.0);
+  if (calibrating()) addCalibrationBlocks();
+}
+
+void ChainGraph::addCalibrationBlocks() {
+  const CalibrationOptions& c = options_.calibrate;
+  TANDEM_ASSERT(c.time_offset_std > 0.0 && c.lever_arm_std > 0.0,
+                "ChainGraph: calibration prior std must be positive");
+  Eigen::Map<Eigen::Vector3d>{lever_.data()} = options_.p_b_a_b;
+  time_offset_[0] = c.time_offset0;
+  problem_->AddParameterBlock(lever_.data(), factors::kLeverDim);
+  problem_->AddParameterBlock(time_offset_.data(), factors::kTimeOffsetDim);
+  if (c.lever_arm) {
+    lever_prior_ = std::make_unique<factors::EuclideanPrior>(
+        options_.p_b_a_b, Eigen::Vector3d::Constant(c.lever_arm_std));
+    problem_->AddResidualBlock(lever_prior_.get(), nullptr, lever_.data());
+  } else {
+    problem_->SetParameterBlockConstant(lever_.data());
+  }
+  if (c.time_offset) {
+    time_offset_prior_ = std::make_unique<factors::EuclideanPrior>(
+        Eigen::VectorXd::Constant(1, c.time_offset0), Eigen::VectorXd::Constant(1, c.time_offset_std));
+    problem_->AddResidualBlock(time_offset_prior_.get(), nullptr, time_offset_.data());
+  } else {
+    problem_->SetParameterBlockConstant(time_offset_.data());
+  }
 }
 
 void ChainGraph::addNode(const NodeSpec& spec, const ekf::FilterState& initial,
@@ -185,6 +211,10 @@ void ChainGraph::createGnssFactors(ChainNode& n, const NodeSpec& spec) {
   const GnssEpoch& e = gnss_[static_cast<std::size_t>(spec.gnss_index)];
   const double scale = qualityStdScale(e.quality, options_);
   const Eigen::Vector3d pos_std = (scale * e.pos_std_n).cwiseMax(1e-6);
+  if (calibrating()) {
+    createCalibratedGnssFactors(n, spec, e, scale);
+    return;
+  }
   n.gnss_position.cost =
       std::make_unique<factors::GnssPositionFactor>(e.p_llh, pos_std, options_.p_b_a_b);
   if (options_.use_velocity && e.has_velocity) {
@@ -199,8 +229,49 @@ void ChainGraph::createGnssFactors(ChainNode& n, const NodeSpec& spec) {
   }
 }
 
+void ChainGraph::createCalibratedGnssFactors(ChainNode& n, const NodeSpec& spec, const GnssEpoch& e,
+                                             double scale) {
+  const double tau0 = options_.calibrate.time_offset0;
+  const Eigen::Vector3d pos_std = (scale * e.pos_std_n).cwiseMax(1e-6);
+  n.gnss_position.cost =
+      std::make_unique<factors::GnssPositionCalibFactor>(e.p_llh, pos_std, spec.w_raw_b, tau0);
+  if (!options_.use_velocity || !e.has_velocity) return;
+  const Eigen::Vector3d w_var =
+      spec.rate_window_s > 0.0
+          ? Eigen::Vector3d(options_.noise.arw.cwiseAbs2() / spec.rate_window_s)
+          : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d vel_std = (scale * e.vel_std_n).cwiseMax(1e-6);
+  const ekf::FilterState s = n.state();
+  const Eigen::Vector3d f_b = spec.f_raw_b - s.sensors.accel_bias;
+  const Eigen::Vector3d& p = s.nav.p_llh;
+  const Eigen::Vector3d a_n = antenna::accelerationN(
+      s.nav.q_n_b.toRotationMatrix(), f_b, geodesy::normalGravityNed(p.x(), p.z()),
+      geodesy::earthRateNed(p.x()), geodesy::transportRateNed(p, s.nav.v_eb_n), s.nav.v_eb_n);
+  n.gnss_velocity.cost = std::make_unique<factors::GnssVelocityCalibFactor>(
+      e.v_n, vel_std, spec.w_raw_b, w_var, options_.p_b_a_b, s.nav.q_n_b, a_n, tau0);
+}
+
+std::vector<double*> ChainGraph::gnssParameters(ChainNode& n, bool velocity) {
+  std::vector<double*> p = {n.nav.data()};
+  if (velocity) p.push_back(n.sensors.data());
+  if (calibrating()) {
+    p.push_back(lever_.data());
+    p.push_back(time_offset_.data());
+  }
+  return p;
+}
+
 void ChainGraph::activate(GnssFactorState& g, double* nav, double* sensors) {
   ceres::LossFunction* loss = lossOf(g);
+  if (calibrating()) {
+    std::vector<double*> p = {nav};
+    if (sensors != nullptr) p.push_back(sensors);
+    p.push_back(lever_.data());
+    p.push_back(time_offset_.data());
+    g.id = problem_->AddResidualBlock(g.cost.get(), loss, p);
+    g.active = true;
+    return;
+  }
   if (sensors == nullptr) {
     g.id = problem_->AddResidualBlock(g.cost.get(), loss, nav);
   } else {
@@ -293,9 +364,9 @@ OutlierCounts ChainGraph::testGnss(std::size_t first, std::size_t end) {
                         std::size_t& dropped, std::size_t& reweighted) {
     if (!g.cost || g.dropped) return;
     ++tested;
-    const double* params[2] = {n.nav.data(), n.sensors.data()};
+    const std::vector<double*> params = gnssParameters(n, with_sensors);
     Eigen::Vector3d r;
-    g.cost->Evaluate(params, r.data(), nullptr);
+    g.cost->Evaluate(params.data(), r.data(), nullptr);
     const double s = r.squaredNorm();
     const double gate = with_sensors ? gate_velocity_ : gate_position_;
     if (s <= gate) return;

@@ -28,13 +28,14 @@ struct BlockRef {
   std::size_t node;  // relative to the information's first node
   double* x;
   bool nav;  // navigation block (manifold), else sensors
+  bool fixed = false;  // a block outside the chain (calibration): evaluated, not linearized
 };
 
 // Adds one factor's J^T J and J^T r (robust weight sqrt(rho') applied) to `info`.
 void accumulate(const ceres::CostFunction& cost, const ceres::LossFunction* loss,
                 std::initializer_list<BlockRef> list, const factors::NavStateManifold& manifold,
                 ChainInformation& info) {
-  constexpr int kMaxBlocks = 3;
+  constexpr int kMaxBlocks = 4;
   const int m = cost.num_residuals();
   const int nb = static_cast<int>(list.size());
   const BlockRef* blocks = list.begin();
@@ -43,9 +44,11 @@ void accumulate(const ceres::CostFunction& cost, const ceres::LossFunction* loss
   double* jac[kMaxBlocks];
   const double* params[kMaxBlocks];
   for (int b = 0; b < nb; ++b) {
+    params[b] = blocks[b].x;
+    jac[b] = nullptr;
+    if (blocks[b].fixed) continue;
     ambient[b].resize(m, blocks[b].nav ? kNavAmbient : kSensorDim);
     jac[b] = ambient[b].data();
-    params[b] = blocks[b].x;
   }
   TANDEM_ASSERT(cost.Evaluate(params, r.data(), jac), "ChainGraph: factor evaluation failed");
   double w = 1.0;
@@ -57,6 +60,7 @@ void accumulate(const ceres::CostFunction& cost, const ceres::LossFunction* loss
   r *= w;
   TangentJacobian J[kMaxBlocks];
   for (int b = 0; b < nb; ++b) {
+    if (blocks[b].fixed) continue;
     if (blocks[b].nav) {
       Eigen::Matrix<double, Eigen::Dynamic, kNavTangent, Eigen::RowMajor, kNodeDim, kNavTangent>
           tangent(m, kNavTangent);
@@ -67,10 +71,12 @@ void accumulate(const ceres::CostFunction& cost, const ceres::LossFunction* loss
     }
   }
   for (int a = 0; a < nb; ++a) {
+    if (blocks[a].fixed) continue;
     const int oa = blocks[a].nav ? 0 : kNavTangent;
     const std::size_t na = blocks[a].node;
     info.gradient[na].segment(oa, J[a].cols()).noalias() += J[a].transpose() * r;
     for (int b = 0; b < nb; ++b) {
+      if (blocks[b].fixed) continue;
       const int ob = blocks[b].nav ? 0 : kNavTangent;
       const std::size_t nbk = blocks[b].node;
       if (na == nbk) {
@@ -129,11 +135,26 @@ ChainInformation ChainGraph::linearize() const {
       accumulate(*c.cost, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}},
                  nav_manifold_, info);
     }
-    if (n.gnss_position.active) {
+    // With calibration the information is conditional on it (its blocks are evaluated, not linearized).
+    double* lever = const_cast<double*>(lever_.data());
+    double* offset = const_cast<double*>(time_offset_.data());
+    const bool cal = calibrating();
+    if (n.gnss_position.active && cal) {
+      accumulate(*n.gnss_position.cost, gnssLoss(n.gnss_position),
+                 {{k, n.nav.data(), true}, {k, lever, false, true}, {k, offset, false, true}},
+                 nav_manifold_, info);
+    } else if (n.gnss_position.active) {
       accumulate(*n.gnss_position.cost, gnssLoss(n.gnss_position), {{k, n.nav.data(), true}},
                  nav_manifold_, info);
     }
-    if (n.gnss_velocity.active) {
+    if (n.gnss_velocity.active && cal) {
+      accumulate(*n.gnss_velocity.cost, gnssLoss(n.gnss_velocity),
+                 {{k, n.nav.data(), true},
+                  {k, n.sensors.data(), false},
+                  {k, lever, false, true},
+                  {k, offset, false, true}},
+                 nav_manifold_, info);
+    } else if (n.gnss_velocity.active) {
       accumulate(*n.gnss_velocity.cost, gnssLoss(n.gnss_velocity),
                  {{k, n.nav.data(), true}, {k, n.sensors.data(), false}}, nav_manifold_, info);
     }
@@ -153,6 +174,7 @@ ChainInformation ChainGraph::linearize() const {
 
 void ChainGraph::marginalizeOldest() {
   TANDEM_ASSERT(nodes_.size() >= 2, "ChainGraph::marginalizeOldest: needs two nodes");
+  TANDEM_ASSERT(!calibrating(), "ChainGraph: calibration is the batch's (not the window's)");
   ChainNode& n0 = nodes_[0];
   ChainNode& n1 = nodes_[1];
   ChainInformation info;

@@ -66,6 +66,7 @@ NodeMatrix ChainGraph::predictNewest(const NodeMatrix& P_prev) const {
 
 GnssGate ChainGraph::addGnssFactorsPredicted(const NodeSpec& spec, const NodeMatrix& P_pred,
                                              bool force) {
+  TANDEM_ASSERT(!calibrating(), "ChainGraph: calibration is the batch's (not the window's)");
   GnssGate gate;
   ChainNode& n = nodes_.back();
   createGnssFactors(n, spec);

@@ -75,6 +75,9 @@ double qualityStdScale(int quality, const SmootherOptions& options) {
   return 1.0;
 }
 
+// The raw specific force at a node is averaged over this long before it [s].
+constexpr double kForceWindowS = 0.1;
+
 NodeSchedule buildSchedule(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss, Timestamp t0,
                            const SmootherOptions& options) {
   NodeSchedule out;
@@ -83,7 +86,11 @@ NodeSchedule buildSchedule(const imu::ImuLog& log, const std::vector<GnssEpoch>&
   for (const NodeSpec& n : out.nodes) out.gnss_nodes += n.gnss_index >= 0 ? 1 : 0;
   out.intervals.resize(out.nodes.size() - 1);
 
-  std::deque<std::pair<Eigen::Vector3d, double>> recent;  // raw (dtheta, dt), newest first
+  struct RawPiece {
+    Eigen::Vector3d dtheta, dv;
+    double dt;
+  };
+  std::deque<RawPiece> recent;  // raw increments, newest first
   std::size_t next_node = 1;
   IntervalData* current = out.intervals.empty() ? &out.tail : &out.intervals[0];
   bool have_prev = false;
@@ -92,12 +99,21 @@ NodeSchedule buildSchedule(const imu::ImuLog& log, const std::vector<GnssEpoch>&
     NodeSpec& n = out.nodes[node_index];
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     double window = 0.0;
-    for (const auto& [dtheta, dt] : recent) {
+    for (const RawPiece& r : recent) {
       if (window >= options.lever_rate_window_s) break;
-      sum += dtheta;
-      window += dt;
+      sum += r.dtheta;
+      window += r.dt;
     }
     if (window > 0.0) n.w_raw_b = sum / window;
+    // The specific force for the calibration's acceleration term: a longer window (vibration).
+    Eigen::Vector3d sum_dv = Eigen::Vector3d::Zero();
+    double force_window = 0.0;
+    for (const RawPiece& r : recent) {
+      if (force_window >= kForceWindowS) break;
+      sum_dv += r.dv;
+      force_window += r.dt;
+    }
+    if (force_window > 0.0) n.f_raw_b = sum_dv / force_window;
     n.rate_window_s = window;
   };
   const auto add = [&](const imu::ImuSample& piece, bool output) {
@@ -107,7 +123,7 @@ NodeSchedule buildSchedule(const imu::ImuLog& log, const std::vector<GnssEpoch>&
     }
     current->pieces.push_back(piece);
     current->output_at_end.push_back(output ? 1 : 0);
-    recent.emplace_front(piece.dtheta_b, piece.dt);
+    recent.push_front(RawPiece{piece.dtheta_b, piece.dv_b, piece.dt});
     if (recent.size() > 256) recent.pop_back();
     prev = piece;
     have_prev = true;

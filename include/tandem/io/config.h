@@ -61,7 +61,7 @@ struct RunConfig {
   InitialConfig initial;
   std::optional<double> end_time_s;  // stop processing after this time (input scale)
   std::string output_dir;            // default output dir ("" = caller decides)
-  // Top-level sections reserved for later modules ("ekf", "smoother"): their
+  // Top-level sections reserved for later modules ("ekf", "smoother", "calibrate"): their
   // YAML text, unvalidated, for those modules to parse (and to write back).
   std::map<std::string, std::string> reserved_sections;
   // What the loader accepted but ignored or resolved unusually (file:line each),

@@ -11,6 +11,9 @@
 // feedback, the same noise and measurement options) sampled at the node times,
 // or dead reckoning with GNSS position/velocity resets. Either only starts the
 // solver: the estimate is the minimum of the factor graph.
+#include <algorithm>
+#include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,10 +47,29 @@ struct BatchStats {
   std::string failure;        // non-empty: a solve failed (non-finite state or cost); the nodes are not usable
 };
 
+// options.calibrate: the estimates, their priors and the marginal covariance
+// of the calibration blocks (ceres::Covariance over those blocks only, in the
+// order [lever arm x, y, z, time offset]; a block not estimated has zero rows).
+struct CalibrationResult {
+  bool time_offset = false;  // estimated
+  bool lever_arm = false;
+  double time_offset_s = 0.0, time_offset_prior_s = 0.0, time_offset_prior_std_s = 0.0;
+  Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero(), lever_arm_prior_m = Eigen::Vector3d::Zero();
+  double lever_arm_prior_std_m = 0.0;
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
+  bool covariance_ok = false;  // ceres::Covariance succeeded (else the std are not known)
+  double covariance_s = 0.0;
+  double timeOffsetStd() const { return std::sqrt(std::max(covariance(3, 3), 0.0)); }
+  Eigen::Vector3d leverArmStd() const {
+    return covariance.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
+  }
+};
+
 struct BatchResult {
   NodeSchedule schedule;
   std::vector<NodeEstimate> nodes;
   BatchStats stats;
+  std::optional<CalibrationResult> calibration;  // options.calibrate.any()
 };
 
 BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,

@@ -28,6 +28,7 @@
 
 #include "tandem/core/gnss_epoch.h"
 #include "tandem/ekf/error_state.h"
+#include "tandem/factors/gnss_calibration_factors.h"
 #include "tandem/factors/gnss_factors.h"
 #include "tandem/factors/imu_factor.h"
 #include "tandem/factors/linear_prior.h"
@@ -119,6 +120,17 @@ class ChainGraph {
   const ChainNode& node(std::size_t k) const { return nodes_[k]; }
   ceres::Problem& problem() { return *problem_; }
 
+  // options.calibrate (batch): the lever arm (3, body FRD [m]) and the time
+  // offset (1, imu.time_offset_s [s]), shared by every GNSS factor, each with
+  // its prior; a block not estimated is held constant at the configured value.
+  bool calibrating() const { return options_.calibrate.any(); }
+  double* leverBlock() { return lever_.data(); }
+  double* timeOffsetBlock() { return time_offset_.data(); }
+  const std::array<double, 3>& lever() const { return lever_; }
+  double timeOffset() const { return time_offset_[0]; }
+  // The parameter blocks of a node's GNSS position (velocity = false) or velocity factor.
+  std::vector<double*> gnssParameters(ChainNode& n, bool velocity);
+
   // Appends a node at `spec` with `initial` values; from the second node on it
   // is linked to the previous one through `interval` (preintegrated about the
   // previous node's current sensor estimate). Adds its GNSS factors.
@@ -168,6 +180,10 @@ class ChainGraph {
   bool passesZuptTest(const ceres::CostFunction& cost, const double* nav, const double* sensors);
   void createGnssFactors(ChainNode& n, const NodeSpec& spec);
   void activate(GnssFactorState& g, double* nav, double* sensors);
+  void addCalibrationBlocks();
+  void createCalibratedGnssFactors(ChainNode& n, const NodeSpec& spec, const GnssEpoch& e,
+                                   double scale);
+
   void deactivate(GnssFactorState& g);
   ceres::LossFunction* lossOf(const GnssFactorState& g) const {
     return g.reweighted ? g.scaled_loss.get() : (g.loss ? g.loss.get() : loss_.get());
@@ -190,6 +206,10 @@ class ChainGraph {
   preint::SensorVector process_mean_ = preint::SensorVector::Zero();  // Gauss-Markov mean of the sensors
   double gate_position_ = 0.0;
   double gate_velocity_ = 0.0;
+  std::array<double, 3> lever_{};
+  std::array<double, 1> time_offset_{};
+  std::unique_ptr<factors::EuclideanPrior> lever_prior_;
+  std::unique_ptr<factors::EuclideanPrior> time_offset_prior_;
 };
 
 // Marginal covariances of the chain: all nodes (forward/backward recursion),

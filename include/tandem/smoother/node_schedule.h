@@ -25,6 +25,7 @@ struct NodeSpec {
   Timestamp t;
   int gnss_index = -1;                                // into the GNSS vector, -1 = none
   Eigen::Vector3d w_raw_b = Eigen::Vector3d::Zero();  // raw body rate averaged before t [rad/s]
+  Eigen::Vector3d f_raw_b = Eigen::Vector3d::Zero();  // raw specific force averaged over 0.1 s before t [m/s^2]
   double rate_window_s = 0.0;                         // length actually averaged [s]
 };
 

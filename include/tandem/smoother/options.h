@@ -15,6 +15,19 @@ enum class OutlierAction { kDrop, kReweight };
 enum class CovarianceMethod { kCeres, kChain, kNone };
 enum class BatchInitializer { kFilter, kDeadReckoning };
 
+// Batch self-calibration (issue 12): the IMU-GNSS time offset and the lever
+// arm as parameter blocks shared by every GNSS factor, each with a Gaussian
+// prior at the configured value (core/antenna_model.h, docs/smoother.md).
+// The window ignores it (ChainGraph asserts the batch).
+struct CalibrationOptions {
+  bool time_offset = false;
+  bool lever_arm = false;
+  double time_offset0 = 0.0;      // imu.time_offset_s already applied to the IMU stamps [s]
+  double time_offset_std = 0.2;   // prior 1-sigma [s]
+  double lever_arm_std = 1.0;     // prior 1-sigma per axis [m] (the prior mean is p_b_a_b)
+  bool any() const { return time_offset || lever_arm; }
+};
+
 struct SmootherOptions {
   imu::ImuNoise noise;
   Eigen::Vector3d p_b_a_b =
@@ -49,6 +62,8 @@ struct SmootherOptions {
   double zaru_std = 0.0;      // [rad/s]; 0 = max(ARW) / sqrt(window)
   ins::StaticDetectorOptions static_detector;
   double zupt_gate_probability = 0.9999;  // the filter's gate_probability; <= 0 or >= 1: no test
+
+  CalibrationOptions calibrate;  // batch only
 
   // Nodes: at every GNSS epoch; while GNSS is missing, one every outage_node_spacing_s.
   double outage_node_spacing_s = 1.0;

@@ -1,0 +1,62 @@
+#pragma once
+// The `calibrate:` section of a Tandem run config (issue 12; all keys optional)
+// and the calibration output file.
+//   calibrate:
+//     time_offset: false        # estimate imu.time_offset_s (batch)
+//     lever_arm: false          # estimate gnss.lever_arm_m (batch)
+//     mounting: false           # IMU-to-vehicle mounting: not implemented (true is an error)
+//     time_offset_std_s: 0.2    # prior 1-sigma about imu.time_offset_s
+//     lever_arm_std_m: 1.0      # prior 1-sigma per axis about gnss.lever_arm_m
+//     mounting_std_deg: 5.0     # (for mounting; read and checked, unused)
+// Each estimate starts from (and its prior is centred on) the config's own value.
+// Errors name the config file and line. The KF-GINS dialect has no such section.
+//
+// calibration.yaml (writeCalibrationFile): the estimates under the run
+// config's own keys, their 1-sigma under `std:` with the same structure, the
+// estimator, the prior, and per component a note: `measured`, or
+// `prior-dominated` when the posterior std is above kPriorDominatedRatio of the
+// prior std (the data barely reduced it; the value is then the prior's, not a
+// measurement). Written completely or not at all.
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "tandem/core/result.h"
+#include "tandem/io/config.h"
+
+namespace tandem::io {
+
+struct CalibrateConfig {
+  bool time_offset = false;
+  bool lever_arm = false;
+  bool mounting = false;
+  double time_offset_std = 0.2;                       // [s]
+  double lever_arm_std = 1.0;                         // [m]
+  double mounting_std = 5.0 * 0.017453292519943295;   // [rad]
+  bool any() const { return time_offset || lever_arm || mounting; }
+};
+
+Result<CalibrateConfig> loadCalibrateConfig(const RunConfig& config);
+
+inline constexpr double kPriorDominatedRatio = 0.5;
+
+struct CalibrationEstimates {
+  std::string estimator;  // "batch"
+  std::optional<double> time_offset_s, time_offset_std_s, time_offset_prior_std_s;
+  double time_offset_prior_s = 0.0;
+  std::optional<Eigen::Vector3d> lever_arm_m, lever_arm_std_m;
+  Eigen::Vector3d lever_arm_prior_m = Eigen::Vector3d::Zero();
+  double lever_arm_prior_std_m = 0.0;
+};
+
+// "measured" or "prior-dominated" for a posterior std against its prior std.
+std::string observabilityNote(double posterior_std, double prior_std);
+
+Status writeCalibrationFile(const std::string& path, const CalibrationEstimates& estimates);
+
+// The config with the estimates applied (imu.time_offset_s, gnss.lever_arm_m), its
+// paths made absolute so that the copy runs from any directory.
+RunConfig calibratedConfig(const RunConfig& config, const CalibrationEstimates& estimates);
+
+}  // namespace tandem::io

@@ -1,0 +1,145 @@
+#include "tandem/io/calibration_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+
+#include "tandem/core/units.h"
+#include "text_writer.h"
+#include "yaml_fields.h"
+
+namespace tandem::io {
+
+Result<CalibrateConfig> loadCalibrateConfig(const RunConfig& config) {
+  CalibrateConfig out;
+  if (config.reserved_sections.count("calibrate") == 0) return out;
+  const Result<YAML::Node> loaded = detail::loadYamlFile(config.source_path, "config file");
+  if (!loaded) return loaded.error();
+  const YAML::Node& root = loaded.value();
+  const YAML::Node c = root["calibrate"];
+  detail::YamlFields f(config.source_path);
+  const std::string s = "calibrate";
+  using detail::Need;
+  using detail::Sign;
+  f.checkMap(c, s,
+             {"time_offset", "lever_arm", "mounting", "time_offset_std_s", "lever_arm_std_m",
+              "mounting_std_deg"});
+  f.boolean(c, s, "time_offset", out.time_offset);
+  f.boolean(c, s, "lever_arm", out.lever_arm);
+  f.boolean(c, s, "mounting", out.mounting);
+  f.number(c, s, "time_offset_std_s", 1.0, Sign::kPositive, Need::kOptional, out.time_offset_std);
+  f.number(c, s, "lever_arm_std_m", 1.0, Sign::kPositive, Need::kOptional, out.lever_arm_std);
+  f.number(c, s, "mounting_std_deg", units::kDegToRad, Sign::kPositive, Need::kOptional,
+           out.mounting_std);
+  if (!f.ok()) return f.error();
+  if (out.mounting) {
+    f.fail(c["mounting"],
+           "calibrate.mounting: the IMU-to-vehicle mounting estimate is not implemented yet "
+           "(expected false; time_offset and lever_arm are)");
+    return f.error();
+  }
+  return out;
+}
+
+std::string observabilityNote(double posterior_std, double prior_std) {
+  return posterior_std > kPriorDominatedRatio * prior_std ? "prior-dominated" : "measured";
+}
+
+namespace {
+
+void emitVector(YAML::Emitter& out, const Eigen::Vector3d& v) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (int k = 0; k < 3; ++k) out << detail::exactText(v[k]);
+  out << YAML::EndSeq;
+}
+
+}  // namespace
+
+Status writeCalibrationFile(const std::string& path, const CalibrationEstimates& e) {
+  const bool dt = e.time_offset_s && e.time_offset_std_s && e.time_offset_prior_std_s;
+  const bool lever = e.lever_arm_m && e.lever_arm_std_m;
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "estimator" << YAML::Value << e.estimator;
+  if (dt) {
+    out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap << YAML::Key << "time_offset_s"
+        << YAML::Value << detail::exactText(*e.time_offset_s) << YAML::EndMap;
+  }
+  if (lever) {
+    out << YAML::Key << "gnss" << YAML::Value << YAML::BeginMap << YAML::Key << "lever_arm_m"
+        << YAML::Value;
+    emitVector(out, *e.lever_arm_m);
+    out << YAML::EndMap;
+  }
+  out << YAML::Key << "std" << YAML::Value << YAML::BeginMap;
+  if (dt) {
+    out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap << YAML::Key << "time_offset_s"
+        << YAML::Value << detail::exactText(*e.time_offset_std_s) << YAML::EndMap;
+  }
+  if (lever) {
+    out << YAML::Key << "gnss" << YAML::Value << YAML::BeginMap << YAML::Key << "lever_arm_m"
+        << YAML::Value;
+    emitVector(out, *e.lever_arm_std_m);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  out << YAML::Key << "prior" << YAML::Value << YAML::BeginMap;
+  if (dt) {
+    out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap << YAML::Key << "time_offset_s"
+        << YAML::Value << detail::exactText(e.time_offset_prior_s) << YAML::Key
+        << "time_offset_std_s" << YAML::Value << detail::exactText(*e.time_offset_prior_std_s)
+        << YAML::EndMap;
+  }
+  if (lever) {
+    out << YAML::Key << "gnss" << YAML::Value << YAML::BeginMap << YAML::Key << "lever_arm_m"
+        << YAML::Value;
+    emitVector(out, e.lever_arm_prior_m);
+    out << YAML::Key << "lever_arm_std_m" << YAML::Value
+        << detail::exactText(e.lever_arm_prior_std_m) << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  // Observability: a component whose std the data barely reduced is the prior's, not a measurement.
+  out << YAML::Key << "observability" << YAML::Value << YAML::BeginMap;
+  if (dt) {
+    out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap << YAML::Key << "time_offset_s"
+        << YAML::Value << observabilityNote(*e.time_offset_std_s, *e.time_offset_prior_std_s)
+        << YAML::EndMap;
+  }
+  if (lever) {
+    out << YAML::Key << "gnss" << YAML::Value << YAML::BeginMap << YAML::Key << "lever_arm_m"
+        << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int k = 0; k < 3; ++k) {
+      out << observabilityNote((*e.lever_arm_std_m)[k], e.lever_arm_prior_std_m);
+    }
+    out << YAML::EndSeq << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  out << YAML::EndMap;
+  if (!out.good()) {
+    return fileError(path, 0, std::string("cannot format the calibration: ") + out.GetLastError());
+  }
+  Result<detail::AtomicTextFile> file = detail::AtomicTextFile::open(path);
+  if (!file) return file.error();
+  file.value().append(
+      "# Tandem calibration (docs/formats.md#calibration-output): estimates under the run "
+      "config's keys,\n# 1-sigma under std; prior-dominated = the data barely reduced the prior "
+      "std (not a measurement)\n");
+  file.value().append(out.c_str());
+  file.value().endLine();
+  return file.value().commit();
+}
+
+RunConfig calibratedConfig(const RunConfig& config, const CalibrationEstimates& e) {
+  RunConfig out = config;
+  const auto absolute = [](std::string& p) {
+    if (!p.empty()) p = std::filesystem::absolute(p).lexically_normal().string();
+  };
+  absolute(out.imu.file);
+  if (out.gnss) absolute(out.gnss->file);
+  absolute(out.output_dir);
+  if (e.time_offset_s) out.imu.time_offset_s = *e.time_offset_s;
+  if (e.lever_arm_m && out.gnss) out.gnss->p_b_a_b = *e.lever_arm_m;
+  return out;
+}
+
+}  // namespace tandem::io
