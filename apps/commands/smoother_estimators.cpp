@@ -129,7 +129,7 @@ io::CalibrationEstimates calibrationEstimates(const smoother::CalibrationResult&
 }
 
 // "calibration: time offset ... s +- ... (moved ... from the prior ...); lever arm ...".
-std::string calibrationSummary(const smoother::CalibrationResult& c) {
+std::string calibrationSummary(const smoother::CalibrationResult& c, int passes) {
   std::ostringstream s;
   s.precision(4);
   s << "calibration (batch):";
@@ -160,7 +160,8 @@ std::string calibrationSummary(const smoother::CalibrationResult& c) {
       << io::observabilityNote(sd.y(), c.lever_arm_prior_std_m) << "/"
       << io::observabilityNote(sd.z(), c.lever_arm_prior_std_m) << ")";
   }
-  s << " in " << c.covariance_s << " s of covariance";
+  s << "; " << passes << (passes == 1 ? " pass" : " passes (IMU stamps re-shifted by the estimate)")
+    << ", " << c.covariance_s << " s of covariance";
   return s.str();
 }
 
@@ -233,6 +234,7 @@ Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
   o.calibrate.time_offset = cal.value().time_offset;
   o.calibrate.lever_arm = cal.value().lever_arm;
   o.calibrate.time_offset0 = config.imu.time_offset_s;
+  o.calibrate.time_offset_prior = config.imu.time_offset_s;
   o.calibrate.time_offset_std = cal.value().time_offset_std;
   o.calibrate.lever_arm_std = cal.value().lever_arm_std;
   return o;
@@ -298,7 +300,7 @@ Status runSmootherEstimators(const io::RunConfig& config, const RunInputs& input
       return s;
     }
     out << "batch: " << batchSummary(r.stats, secondsSince(t0)) << "\n";
-    if (r.calibration) out << calibrationSummary(*r.calibration) << "\n";
+    if (r.calibration) out << calibrationSummary(*r.calibration, r.stats.calibration_passes) << "\n";
   }
   return Ok{};
 }
@@ -341,7 +343,7 @@ Result<std::vector<EstimatorOutput>> runSmootherFamily(const EstimatorContext& c
     smoother::emitBatchOutput(r, memorySink(b.trajectory, context.keep_covariance));
     b.run_time_s = secondsSince(t0);
     b.summary = batchSummary(r.stats, b.run_time_s);
-    if (r.calibration) b.summary += "; " + calibrationSummary(*r.calibration);
+    if (r.calibration) b.summary += "; " + calibrationSummary(*r.calibration, r.stats.calibration_passes);
     for (const smoother::NodeSpec& n : r.schedule.nodes) {
       if (n.gnss_index >= 0) b.gnss_used.push_back(n.t);
     }

@@ -7,6 +7,7 @@
 #include "tandem/core/assert.h"
 #include "tandem/ekf/filter_run.h"
 #include "tandem/geodesy/earth.h"
+#include "tandem/imu/imu_conversion.h"
 
 namespace tandem::smoother {
 namespace {
@@ -74,7 +75,7 @@ CalibrationResult calibrationResult(ChainGraph& graph, const SmootherOptions& op
   r.time_offset = c.time_offset;
   r.lever_arm = c.lever_arm;
   r.time_offset_s = graph.timeOffset();
-  r.time_offset_prior_s = c.time_offset0;
+  r.time_offset_prior_s = c.time_offset_prior;
   r.time_offset_prior_std_s = c.time_offset_std;
   r.lever_arm_m = Eigen::Map<const Eigen::Vector3d>(graph.lever().data());
   r.lever_arm_prior_m = options.p_b_a_b;
@@ -189,9 +190,11 @@ std::vector<ekf::FilterState> filterNodes(const NodeSchedule& schedule, const im
   return at.out;
 }
 
-BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
-                     const ekf::FilterState& initial, const ekf::StateMatrix& P0,
-                     const SmootherOptions& options) {
+namespace {
+
+BatchResult runBatchOnce(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
+                         const ekf::FilterState& initial, const ekf::StateMatrix& P0,
+                         const SmootherOptions& options) {
   const auto t_build = std::chrono::steady_clock::now();
   BatchResult result;
   result.schedule = buildSchedule(log, gnss, initial.nav.t, options);
@@ -270,6 +273,46 @@ BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
   }
   stats.covariance_s = secondsSince(t_cov);
   if (graph.calibrating()) result.calibration = calibrationResult(graph, options);
+  return result;
+}
+
+}  // namespace
+
+// With the time offset estimated: while the estimate is far from the offset the
+// IMU stamps carry (the first-order shift of core/antenna_model.h loses
+// accuracy as delta^2), shift the stamps by the difference and solve again,
+// the prior staying on the configured value.
+BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
+                     const ekf::FilterState& initial, const ekf::StateMatrix& P0,
+                     const SmootherOptions& options) {
+  BatchResult result = runBatchOnce(log, gnss, initial, P0, options);
+  const CalibrationOptions& c = options.calibrate;
+  result.stats.calibration_passes = c.any() ? 1 : 0;
+  if (!c.time_offset) return result;
+  SmootherOptions o = options;
+  imu::ImuLog shifted;
+  int passes = 1;
+  double build_s = result.stats.build_s, solve_s = result.stats.solve_s;
+  for (int k = 0; k < c.max_relinearizations && result.stats.failure.empty() && result.calibration;
+       ++k) {
+    const double shift = result.calibration->time_offset_s - o.calibrate.time_offset0;
+    if (!(std::abs(shift) > c.relinearize_above_s)) break;
+    const std::int64_t shift_ns = std::llround(shift * 1e9);
+    if (shifted.empty()) shifted = log;
+    imu::shiftTime(static_cast<double>(shift_ns) * 1e-9, shifted);
+    o.calibrate.time_offset0 += static_cast<double>(shift_ns) * 1e-9;
+    if (shifted.front().t.plusSeconds(-shifted.front().dt) >= initial.nav.t ||
+        shifted.back().t <= initial.nav.t) {
+      break;  // the shifted log no longer covers the start
+    }
+    result = runBatchOnce(shifted, gnss, initial, P0, o);
+    ++passes;
+    build_s += result.stats.build_s;
+    solve_s += result.stats.solve_s;
+  }
+  result.stats.calibration_passes = passes;
+  result.stats.build_s = build_s;
+  result.stats.solve_s = solve_s;
   return result;
 }
 

@@ -81,7 +81,8 @@ void ChainGraph::addCalibrationBlocks() {
   }
   if (c.time_offset) {
     time_offset_prior_ = std::make_unique<factors::EuclideanPrior>(
-        Eigen::VectorXd::Constant(1, c.time_offset0), Eigen::VectorXd::Constant(1, c.time_offset_std));
+        Eigen::VectorXd::Constant(1, c.time_offset_prior),
+        Eigen::VectorXd::Constant(1, c.time_offset_std));
     problem_->AddResidualBlock(time_offset_prior_.get(), nullptr, time_offset_.data());
   } else {
     problem_->SetParameterBlockConstant(time_offset_.data());

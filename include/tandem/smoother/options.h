@@ -23,7 +23,14 @@ struct CalibrationOptions {
   bool time_offset = false;
   bool lever_arm = false;
   double time_offset0 = 0.0;      // imu.time_offset_s already applied to the IMU stamps [s]
+  double time_offset_prior = 0.0; // the prior's mean (the config's imu.time_offset_s) [s]
   double time_offset_std = 0.2;   // prior 1-sigma [s]
+  // runBatch re-solves on the IMU stamps shifted by the estimate while it is
+  // further than this from the offset they carry (the first-order shift's
+  // error, a delta^2 / 2, is then below 0.3 mm at 5 m/s^2), at most
+  // max_relinearizations times.
+  double relinearize_above_s = 0.01;
+  int max_relinearizations = 3;
   double lever_arm_std = 1.0;     // prior 1-sigma per axis [m] (the prior mean is p_b_a_b)
   bool any() const { return time_offset || lever_arm; }
 };
