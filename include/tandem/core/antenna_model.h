@@ -14,12 +14,15 @@
 // the node t_g to first order:
 //     p_a(t - delta) ~ p_a(t) - v_a delta,  v_a(t - delta) ~ v_a(t) - a_n delta.
 // (A GNSS log whose stamps run late by d, i.e. stamped t + d for an event at
-// t, gives tau = tau0 + d.) The neglected terms are a delta^2 / 2 in position
-// (|a| 2 m/s^2, |delta| 0.3 s: 9 cm; 0.1 s: 1 cm) and j delta^2 / 2 plus the
-// lever arm's centripetal and angular-acceleration terms in velocity
-// ((|w|^2 + |dw/dt|) |l| |delta|: 0.1^2 * 2 m * 0.3 s = 6 mm/s). So the model
-// holds while |delta| is small relative to the dynamics (|delta| << |v| / |a|,
-// |delta| |w| << 1); a second run from the calibrated config has delta ~ 0,
+// t, gives tau = tau0 + d.) The neglected terms are a_a delta^2 / 2 in
+// position (|a| 2 m/s^2, |delta| 0.3 s: 9 cm; 0.1 s: 1 cm; 10 ms: 0.1 mm) and,
+// in velocity, j delta^2 / 2 plus the lever arm's rotational terms
+// C (dw/dt x l + w x (w x l)) delta, first order (0.5 rad/s^2 * 2 m * 0.3 s =
+// 0.3 m/s; at 10 ms: 1 cm/s). So the model holds while |delta| is small
+// relative to the dynamics (|delta| << |v| / |a|, |delta| |dw/dt| |l| below
+// the velocity std); the batch therefore re-shifts the IMU stamps by its
+// estimate and solves again until |delta| < 10 ms (smoother/batch.h), and a
+// second run from the calibrated config has delta ~ 0,
 // where it is exact.
 //
 // Frames and conventions (docs/conventions.md): C = R_n_b, l = p_b_a_b (antenna
