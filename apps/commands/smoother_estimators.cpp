@@ -160,7 +160,7 @@ std::string calibrationSummary(const smoother::CalibrationResult& c, int passes)
       << io::observabilityNote(sd.y(), c.lever_arm_prior_std_m) << "/"
       << io::observabilityNote(sd.z(), c.lever_arm_prior_std_m) << ")";
   }
-  s << "; " << passes << (passes == 1 ? " pass" : " passes (IMU stamps re-shifted by the estimate)")
+  s << "; " << passes << (passes == 1 ? " pass" : " passes (GNSS epochs moved by the estimate)")
     << ", " << c.covariance_s << " s of covariance";
   return s.str();
 }

@@ -7,7 +7,6 @@
 #include "tandem/core/assert.h"
 #include "tandem/ekf/filter_run.h"
 #include "tandem/geodesy/earth.h"
-#include "tandem/imu/imu_conversion.h"
 
 namespace tandem::smoother {
 namespace {
@@ -279,9 +278,11 @@ BatchResult runBatchOnce(const imu::ImuLog& log, const std::vector<GnssEpoch>& g
 }  // namespace
 
 // With the time offset estimated: while the estimate is far from the offset the
-// IMU stamps carry (the first-order shift of core/antenna_model.h loses
-// accuracy as delta^2), shift the stamps by the difference and solve again,
-// the prior staying on the configured value.
+// graph is linearized about (the first-order shift of core/antenna_model.h
+// loses accuracy as delta^2 and, for the lever arm's rotation, delta), move the
+// GNSS epochs by the difference on the IMU time (an epoch stamped t_g belongs to
+// the IMU stamp t_g - delta: the IMU log, the start and the output epochs stay)
+// and solve again, the prior staying on the configured value.
 BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
                      const ekf::FilterState& initial, const ekf::StateMatrix& P0,
                      const SmootherOptions& options) {
@@ -290,7 +291,7 @@ BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
   result.stats.calibration_passes = c.any() ? 1 : 0;
   if (!c.time_offset) return result;
   SmootherOptions o = options;
-  imu::ImuLog shifted;
+  std::vector<GnssEpoch> moved = gnss;
   int passes = 1;
   double build_s = result.stats.build_s, solve_s = result.stats.solve_s;
   for (int k = 0; k < c.max_relinearizations && result.stats.failure.empty() && result.calibration;
@@ -298,14 +299,11 @@ BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
     const double shift = result.calibration->time_offset_s - o.calibrate.time_offset0;
     if (!(std::abs(shift) > c.relinearize_above_s)) break;
     const std::int64_t shift_ns = std::llround(shift * 1e9);
-    if (shifted.empty()) shifted = log;
-    imu::shiftTime(static_cast<double>(shift_ns) * 1e-9, shifted);
+    for (GnssEpoch& e : moved) e.t = e.t.plusNanoseconds(-shift_ns);
     o.calibrate.time_offset0 += static_cast<double>(shift_ns) * 1e-9;
-    if (shifted.front().t.plusSeconds(-shifted.front().dt) >= initial.nav.t ||
-        shifted.back().t <= initial.nav.t) {
-      break;  // the shifted log no longer covers the start
-    }
-    result = runBatchOnce(shifted, gnss, initial, P0, o);
+    BatchResult next = runBatchOnce(log, moved, initial, P0, o);
+    if (!next.stats.failure.empty()) break;  // keep the last good solve
+    result = std::move(next);
     ++passes;
     build_s += result.stats.build_s;
     solve_s += result.stats.solve_s;

@@ -20,8 +20,8 @@
 // C (dw/dt x l + w x (w x l)) delta, first order (0.5 rad/s^2 * 2 m * 0.3 s =
 // 0.3 m/s; at 10 ms: 1 cm/s). So the model holds while |delta| is small
 // relative to the dynamics (|delta| << |v| / |a|, |delta| |dw/dt| |l| below
-// the velocity std); the batch therefore re-shifts the IMU stamps by its
-// estimate and solves again until |delta| < 10 ms (smoother/batch.h), and a
+// the velocity std); the batch therefore moves the GNSS epochs by its
+// estimate and solves again until |delta| < 2 ms (smoother/options.h), and a
 // second run from the calibrated config has delta ~ 0,
 // where it is exact.
 //

@@ -8,8 +8,8 @@
 //      on failure the chain's block-tridiagonal information is used and the
 //      fallback reported), in the filter's error coordinates.
 // Calibration (options.calibrate): the lever arm and the time offset as shared
-// blocks (ChainGraph); with the time offset, the whole solve is repeated on the
-// IMU stamps shifted by the estimate while it moves more than
+// blocks (ChainGraph); with the time offset, the whole solve is repeated with
+// the GNSS epochs moved onto the IMU time by the estimate while it moves more than
 // calibrate.relinearize_above_s (stats.calibration_passes), then the
 // calibration's covariance by ceres::Covariance over its blocks.
 // Initial values (options.initializer): the filter's forward pass (ekf::Ekf,
@@ -48,7 +48,7 @@ struct BatchStats {
   std::string covariance_method;  // "ceres", "chain", "chain (ceres::Covariance failed)", "none"
   bool covariance_ok = false;
   double build_s = 0.0, solve_s = 0.0, covariance_s = 0.0;
-  int calibration_passes = 0;  // options.calibrate.time_offset: solves on shifted IMU stamps + 1
+  int calibration_passes = 0;  // options.calibrate: 1 + solves with the GNSS epochs moved by the estimate
   std::string solver_report;  // Ceres' FullReport of the first solve
   std::string failure;        // non-empty: a solve failed (non-finite state or cost); the nodes are not usable
 };

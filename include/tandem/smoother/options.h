@@ -22,15 +22,18 @@ enum class BatchInitializer { kFilter, kDeadReckoning };
 struct CalibrationOptions {
   bool time_offset = false;
   bool lever_arm = false;
-  double time_offset0 = 0.0;      // imu.time_offset_s already applied to the IMU stamps [s]
+  double time_offset0 = 0.0;      // imu.time_offset_s the IMU stamps and GNSS epochs agree on [s]
   double time_offset_prior = 0.0; // the prior's mean (the config's imu.time_offset_s) [s]
   double time_offset_std = 0.2;   // prior 1-sigma [s]
-  // runBatch re-solves on the IMU stamps shifted by the estimate while it is
-  // further than this from the offset they carry (the first-order shift's
-  // error, a delta^2 / 2, is then below 0.3 mm at 5 m/s^2), at most
-  // max_relinearizations times.
-  double relinearize_above_s = 0.01;
-  int max_relinearizations = 3;
+  // runBatch re-solves with the GNSS epochs moved by the estimate while it is
+  // further than this from the offset they agree on, at most
+  // max_relinearizations times. At 2 ms the first-order shift's errors are
+  // a delta^2 / 2 < 0.01 mm (5 m/s^2) in position and the lever arm's
+  // C (dw/dt x l) delta ~ 2 mm/s (0.5 rad/s^2, 2 m) in velocity; at 10 ms the
+  // latter (1 cm/s, the simulated velocity std) moved the weakly observed
+  // vertical lever arm by 1.3 sigma between a run and its rerun.
+  double relinearize_above_s = 0.002;
+  int max_relinearizations = 4;
   double lever_arm_std = 1.0;     // prior 1-sigma per axis [m] (the prior mean is p_b_a_b)
   bool any() const { return time_offset || lever_arm; }
 };

@@ -1,0 +1,63 @@
+// Batch self-calibration on simulated drives (issue 12): time offsets in
+// -0.3..0.3 s and lever-arm errors up to 2 m, automotive (MEMS) and consumer
+// grades, fixed seeds: the errors inside 3 sigma in >= 90 % of the components,
+// and a second run from the estimates leaves them within their sigma.
+// calibration_slow_test.cpp: the same over 20 seeds per grade.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "calibration_support.h"
+
+namespace tandem::testing {
+namespace {
+
+void printOutcome(const CalibrationCase& c, const CalibrationOutcome& o) {
+  std::printf("grade %d seed %2llu  d %+.3f s  lever error [%+.2f %+.2f %+.2f] m | error: dt %+.2e s (%.2e)  "
+              "lever [%+.3f %+.3f %+.3f] m ([%.3f %.3f %.3f])  %d passes  %.1f s\n",
+              static_cast<int>(c.grade), static_cast<unsigned long long>(c.seed), c.time_offset_s,
+              c.lever_error_m.x(), c.lever_error_m.y(), c.lever_error_m.z(), o.error[3], o.sigma[3], o.error[0],
+              o.error[1], o.error[2], o.sigma[0], o.sigma[1], o.sigma[2], o.passes, o.seconds);
+}
+
+class BatchCalibration : public ::testing::TestWithParam<imu::ImuGrade> {};
+
+TEST_P(BatchCalibration, ErrorsInsideThreeSigma) {
+  int inside = 0, total = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const CalibrationCase c = calibrationCase(GetParam(), seed);
+    const CalibrationOutcome o = runCalibration(c);
+    ASSERT_TRUE(o.ok) << "seed " << seed;
+    printOutcome(c, o);
+    for (int k = 0; k < 4; ++k) {
+      inside += std::abs(o.error[k]) <= 3.0 * o.sigma[k] ? 1 : 0;
+      ++total;
+    }
+    EXPECT_LT(std::abs(o.error[3]), 0.02) << "seed " << seed;
+    EXPECT_LT(o.error.head<3>().norm(), 0.2) << "seed " << seed;
+  }
+  std::printf("inside 3 sigma: %d of %d components\n", inside, total);
+  EXPECT_GE(inside, 0.9 * total);
+}
+
+TEST_P(BatchCalibration, SecondRunFromTheEstimatesStaysWithinSigma) {
+  const CalibrationCase c = calibrationCase(GetParam(), 3);
+  const sim::SimOutput sim = calibrationDrive(c);
+  const CalibrationOutcome first =
+      runCalibration(sim, c, 0.0, drive600(c.grade, c.seed).gnss.p_b_a_b + c.lever_error_m);
+  ASSERT_TRUE(first.ok);
+  const CalibrationOutcome second = runCalibration(sim, c, first.estimate[3], first.estimate.head<3>());
+  ASSERT_TRUE(second.ok);
+  printOutcome(c, first);
+  printOutcome(c, second);
+  EXPECT_EQ(second.passes, 1);  // already within the re-shift threshold
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_LE(std::abs(second.estimate[k] - first.estimate[k]), first.sigma[k]) << "component " << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Grades, BatchCalibration,
+                         ::testing::Values(imu::ImuGrade::kAutomotive, imu::ImuGrade::kConsumer));
+
+}  // namespace
+}  // namespace tandem::testing
