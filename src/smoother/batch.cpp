@@ -301,7 +301,12 @@ BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
     const std::int64_t shift_ns = std::llround(shift * 1e9);
     for (GnssEpoch& e : moved) e.t = e.t.plusNanoseconds(-shift_ns);
     o.calibrate.time_offset0 += static_cast<double>(shift_ns) * 1e-9;
-    BatchResult next = runBatchOnce(log, moved, initial, P0, o);
+    // The start's position came from the GNSS epoch stamped t0 (an alignment), which now sits at
+    // t0 - s on the IMU time (s, the shift so far): the state at t0 is that plus v s.
+    ekf::FilterState start = initial;
+    start.nav.p_llh = geodesy::llhPlusNed(
+        initial.nav.p_llh, initial.nav.v_eb_n * (o.calibrate.time_offset0 - c.time_offset0));
+    BatchResult next = runBatchOnce(log, moved, start, P0, o);
     if (!next.stats.failure.empty()) break;  // keep the last good solve
     result = std::move(next);
     ++passes;

@@ -2,6 +2,7 @@ tandem_test(smoother_tests SOURCES batch_vs_rts_test.cpp batch_covariance_test.c
             calibration_sim_test.cpp
             DEPS tandem::smoother tandem::sim tandem::eval tandem::io)
 tandem_test(smoother_sim_tests SOURCES outage_sim_test.cpp seed_study_test.cpp peer_gnss_test.cpp
+            calibration_slow_test.cpp
             DEPS tandem::smoother tandem::sim tandem::eval LABELS slow)
 # The CLI wiring end to end (apps/commands/smoother_estimators.cpp, part of tandem_apps_lib).
 if(TARGET tandem_apps_lib)
