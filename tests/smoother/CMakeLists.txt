@@ -6,6 +6,6 @@ tandem_test(smoother_sim_tests SOURCES outage_sim_test.cpp seed_study_test.cpp p
             DEPS tandem::smoother tandem::sim tandem::eval LABELS slow)
 # The CLI wiring end to end (apps/commands/smoother_estimators.cpp, part of tandem_apps_lib).
 if(TARGET tandem_apps_lib)
-  tandem_test(smoother_app_tests SOURCES smoother_app_test.cpp
+  tandem_test(smoother_app_tests SOURCES smoother_app_test.cpp calibration_app_test.cpp
               DEPS tandem_apps_lib tandem::smoother tandem::io)
 endif()

@@ -1,0 +1,84 @@
+// `tandem run -e batch` with `calibrate:` end to end on a `tandem sim` case
+// (drive_mems.yaml: true time offset 0, lever arm [1.72, 0.30, -1.49] m) whose
+// config is made wrong (imu.time_offset_s -0.1 s, lever arm off by ~1 m):
+// calibration.yaml recovers the truth inside 3 sigma, calibrated_config.yaml
+// runs and leaves the estimates within their sigma, the summary says what moved.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "../io/io_test_support.h"
+#include "commands/run_command.h"
+#include "commands/sim_command.h"
+
+namespace tandem::app {
+namespace {
+
+struct Estimate {
+  double dt = 0.0, dt_std = 0.0;
+  Eigen::Vector3d lever = Eigen::Vector3d::Zero(), lever_std = Eigen::Vector3d::Zero();
+};
+
+Estimate readCalibration(const std::string& path) {
+  const YAML::Node y = YAML::LoadFile(path);
+  Estimate e;
+  e.dt = y["imu"]["time_offset_s"].as<double>();
+  e.dt_std = y["std"]["imu"]["time_offset_s"].as<double>();
+  for (int k = 0; k < 3; ++k) {
+    e.lever[k] = y["gnss"]["lever_arm_m"][k].as<double>();
+    e.lever_std[k] = y["std"]["gnss"]["lever_arm_m"][k].as<double>();
+  }
+  return e;
+}
+
+TEST(CalibrationApp, RecoversTheSimulatedValuesAndTheCalibratedConfigStays) {
+  io::testing::TempDir dir;
+  SimOptions sim;
+  sim.scenario_path = std::string(TANDEM_SOURCE_DIR) + "/data/scenarios/drive_mems.yaml";
+  sim.out_dir = dir.path().string();
+  std::ostringstream sim_out, sim_err;
+  ASSERT_EQ(simCommand(sim, sim_out, sim_err), 0) << sim_err.str();
+  YAML::Node config = YAML::LoadFile(dir.file("config.yaml"));
+  config["imu"]["time_offset_s"] = -0.1;  // wrong by -0.1 s (IMU stamps early: the start stays inside the log)
+  YAML::Node lever(YAML::NodeType::Sequence);
+  lever.SetStyle(YAML::EmitterStyle::Flow);
+  for (double v : {1.0, 1.0, -1.0}) lever.push_back(v);  // wrong by [-0.72, 0.70, 0.49] m
+  config["gnss"]["lever_arm_m"] = lever;
+  config["calibrate"]["time_offset"] = true;
+  config["calibrate"]["lever_arm"] = true;
+  std::ofstream(dir.file("wrong.yaml")) << config;
+
+  RunOptions run;
+  run.config_path = dir.file("wrong.yaml");
+  run.estimators = {"batch"};
+  run.out_dir = dir.file("first");
+  std::ostringstream out, err;
+  ASSERT_EQ(runCommand(run, out, err), 0) << err.str();
+  std::printf("%s", out.str().c_str());
+  EXPECT_NE(out.str().find("calibration (batch): time offset"), std::string::npos);
+  EXPECT_NE(out.str().find("moved"), std::string::npos);
+  const Estimate first = readCalibration(dir.file("first/calibration.yaml"));
+  const Eigen::Vector3d lever_true(1.72, 0.30, -1.49);
+  EXPECT_LE(std::abs(first.dt), 3.0 * first.dt_std) << first.dt;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LE(std::abs(first.lever[k] - lever_true[k]), 3.0 * first.lever_std[k]) << "axis " << k;
+  }
+
+  run.config_path = dir.file("first/calibrated_config.yaml");
+  run.out_dir = dir.file("second");
+  std::ostringstream out2, err2;
+  ASSERT_EQ(runCommand(run, out2, err2), 0) << err2.str();
+  std::printf("%s", out2.str().c_str());
+  const Estimate second = readCalibration(dir.file("second/calibration.yaml"));
+  EXPECT_LE(std::abs(second.dt - first.dt), first.dt_std);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LE(std::abs(second.lever[k] - first.lever[k]), first.lever_std[k]) << "axis " << k;
+  }
+}
+
+}  // namespace
+}  // namespace tandem::app
