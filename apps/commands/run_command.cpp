@@ -168,6 +168,9 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     }
   }
 
+  if (calibrate_config.value().any() && smoother_outputs.batch_path.empty()) {
+    out << "note: calibrate: is estimated by -e batch only; the other estimators use the configured values\n";
+  }
   const auto t0 = std::chrono::steady_clock::now();
   auto inputs = loadInputs(config.value());  // NOLINT: modified by applyOutages below
   if (!inputs) return fail(1, inputs.error().message);
