@@ -6,7 +6,7 @@ add_library(tandem_apps_lib STATIC
   commands/estimate_columns.cpp commands/filter_estimators.cpp
   commands/compare_estimators.cpp commands/compare_command.cpp commands/compare_outputs.cpp
   commands/compare_progress.cpp commands/outage_study_command.cpp
-  commands/calib_command.cpp commands/smoother_estimators.cpp)
+  commands/calib_command.cpp commands/smoother_estimators.cpp commands/calibration_outputs.cpp)
 target_include_directories(tandem_apps_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tandem_apps_lib PUBLIC tandem::ekf tandem::smoother tandem::io tandem::sim tandem::eval
                                              tandem::calib)
