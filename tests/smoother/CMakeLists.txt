@@ -8,4 +8,6 @@ tandem_test(smoother_sim_tests SOURCES outage_sim_test.cpp seed_study_test.cpp p
 if(TARGET tandem_apps_lib)
   tandem_test(smoother_app_tests SOURCES smoother_app_test.cpp calibration_app_test.cpp
               DEPS tandem_apps_lib tandem::smoother tandem::io)
+  tandem_test(calibration_drive_tests SOURCES calibration_drive_test.cpp
+              DEPS tandem_apps_lib tandem::smoother tandem::io LABELS slow)
 endif()
