@@ -57,7 +57,10 @@ TEST_P(BatchCalibration, SecondRunFromTheEstimatesStaysWithinSigma) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Grades, BatchCalibration,
-                         ::testing::Values(imu::ImuGrade::kAutomotive, imu::ImuGrade::kConsumer));
+                         ::testing::Values(imu::ImuGrade::kAutomotive, imu::ImuGrade::kConsumer),
+                         [](const ::testing::TestParamInfo<imu::ImuGrade>& info) {
+                           return info.param == imu::ImuGrade::kAutomotive ? "Automotive" : "Consumer";
+                         });
 
 }  // namespace
 }  // namespace tandem::testing

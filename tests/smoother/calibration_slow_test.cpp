@@ -47,7 +47,10 @@ TEST_P(BatchCalibrationMonteCarlo, TwentySeedsInsideThreeSigma) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Grades, BatchCalibrationMonteCarlo,
-                         ::testing::Values(imu::ImuGrade::kAutomotive, imu::ImuGrade::kConsumer));
+                         ::testing::Values(imu::ImuGrade::kAutomotive, imu::ImuGrade::kConsumer),
+                         [](const ::testing::TestParamInfo<imu::ImuGrade>& info) {
+                           return info.param == imu::ImuGrade::kAutomotive ? "Automotive" : "Consumer";
+                         });
 
 }  // namespace
 }  // namespace tandem::testing
