@@ -9,7 +9,11 @@
 #include <ostream>
 #include <sstream>
 
+#include <filesystem>
+
+#include "commands/calibration_outputs.h"
 #include "commands/estimate_columns.h"
+#include "tandem/io/calibration_config.h"
 #include "tandem/io/smoother_config.h"
 #include "tandem/io/trajectory_io.h"
 #include "tandem/smoother/batch.h"
@@ -101,6 +105,12 @@ std::string batchSummary(const smoother::BatchStats& st, double seconds) {
   return s.str();
 }
 
+// The window has no calibration (the batch's): its options without it.
+smoother::SmootherOptions withoutCalibration(smoother::SmootherOptions o) {
+  o.calibrate = smoother::CalibrationOptions{};
+  return o;
+}
+
 }  // namespace
 
 Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
@@ -145,6 +155,14 @@ Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
   o.window_s = sc.window_s;
   o.window_max_iterations = sc.window_max_iterations;
   o.window_function_tolerance = sc.window_function_tolerance;
+  auto cal = io::loadCalibrateConfig(config);
+  if (!cal) return cal.error();
+  o.calibrate.time_offset = cal.value().time_offset;
+  o.calibrate.lever_arm = cal.value().lever_arm;
+  o.calibrate.time_offset0 = config.imu.time_offset_s;
+  o.calibrate.time_offset_prior = config.imu.time_offset_s;
+  o.calibrate.time_offset_std = cal.value().time_offset_std;
+  o.calibrate.lever_arm_std = cal.value().lever_arm_std;
   return o;
 }
 
@@ -176,7 +194,7 @@ Status runSmootherEstimators(const io::RunConfig& config, const RunInputs& input
     }
     const smoother::OutputSink none = [](const ekf::FilterState&, const ekf::StateMatrix&) {};
     const smoother::WindowStats st =
-        smoother::runWindow(inputs.imu, inputs.gnss, start.state, start.P, o,
+        smoother::runWindow(inputs.imu, inputs.gnss, start.state, start.P, withoutCalibration(o),
                             lag ? csvSink(*lag, extra) : none, rt ? csvSink(*rt, extra) : none);
     if (!st.failure.empty()) return Error{"window: " + st.failure + "; nothing written"};
     if (lag) {
@@ -195,8 +213,20 @@ Status runSmootherEstimators(const io::RunConfig& config, const RunInputs& input
     auto w = open(outputs.batch_path);
     if (!w) return w.error();
     smoother::emitBatchOutput(r, csvSink(w.value(), extra));
-    if (Status s = w.value().commit(); !s) return s;
+    const bool calibration_files = r.calibration && !outputs.calibration_path.empty();
+    if (calibration_files) {
+      if (Status s = writeCalibrationOutputs(config, *r.calibration, outputs); !s) return s;
+    }
+    if (Status s = w.value().commit(); !s) {
+      if (calibration_files) {
+        std::error_code ignored;
+        std::filesystem::remove(outputs.calibration_path, ignored);
+        std::filesystem::remove(outputs.calibrated_config_path, ignored);
+      }
+      return s;
+    }
     out << "batch: " << batchSummary(r.stats, secondsSince(t0)) << "\n";
+    if (r.calibration) out << calibrationSummary(*r.calibration, r.stats.calibration_passes) << "\n";
   }
   return Ok{};
 }
@@ -215,7 +245,8 @@ Result<std::vector<EstimatorOutput>> runSmootherFamily(const EstimatorContext& c
     lag.trajectory.name = "window";
     rt.trajectory.name = "window_rt";
     const smoother::WindowStats st =
-        smoother::runWindow(context.inputs.imu, context.inputs.gnss, start.state, start.P, o,
+        smoother::runWindow(context.inputs.imu, context.inputs.gnss, start.state, start.P,
+                            withoutCalibration(o),
                             memorySink(lag.trajectory, context.keep_covariance),
                             memorySink(rt.trajectory, context.keep_covariance));
     if (!st.failure.empty()) return Error{"window: " + st.failure};
@@ -238,6 +269,7 @@ Result<std::vector<EstimatorOutput>> runSmootherFamily(const EstimatorContext& c
     smoother::emitBatchOutput(r, memorySink(b.trajectory, context.keep_covariance));
     b.run_time_s = secondsSince(t0);
     b.summary = batchSummary(r.stats, b.run_time_s);
+    if (r.calibration) b.summary += "; " + calibrationSummary(*r.calibration, r.stats.calibration_passes);
     for (const smoother::NodeSpec& n : r.schedule.nodes) {
       if (n.gnss_index >= 0) b.gnss_used.push_back(n.t);
     }

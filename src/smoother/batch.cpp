@@ -67,6 +67,51 @@ bool ceresCovariances(ChainGraph& graph, const SmootherOptions& options,
   return true;
 }
 
+// The calibration's estimate and its marginal covariance (ceres::Covariance over its blocks).
+CalibrationResult calibrationResult(ChainGraph& graph, const SmootherOptions& options) {
+  const CalibrationOptions& c = options.calibrate;
+  CalibrationResult r;
+  r.time_offset = c.time_offset;
+  r.lever_arm = c.lever_arm;
+  r.time_offset_s = graph.timeOffset();
+  r.time_offset_prior_s = c.time_offset_prior;
+  r.time_offset_prior_std_s = c.time_offset_std;
+  r.lever_arm_m = Eigen::Map<const Eigen::Vector3d>(graph.lever().data());
+  r.lever_arm_prior_m = options.p_b_a_b;
+  r.lever_arm_prior_std_m = c.lever_arm_std;
+  const auto t0 = std::chrono::steady_clock::now();
+  ceres::Covariance::Options o;
+  o.algorithm_type = ceres::SPARSE_QR;
+  o.num_threads = options.num_threads;
+  o.apply_loss_function = true;
+  ceres::Covariance covariance(o);
+  double* lever = graph.leverBlock();
+  double* offset = graph.timeOffsetBlock();
+  std::vector<std::pair<const double*, const double*>> blocks;
+  if (c.lever_arm) blocks.emplace_back(lever, lever);
+  if (c.time_offset) blocks.emplace_back(offset, offset);
+  if (c.lever_arm && c.time_offset) blocks.emplace_back(lever, offset);
+  if (covariance.Compute(blocks, &graph.problem())) {
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> ll;
+    Eigen::Matrix<double, 3, 1> lo;
+    double oo = 0.0;
+    bool ok = true;
+    if (c.lever_arm && (ok = covariance.GetCovarianceBlock(lever, lever, ll.data()))) {
+      r.covariance.topLeftCorner<3, 3>() = ll;
+    }
+    if (ok && c.time_offset && (ok = covariance.GetCovarianceBlock(offset, offset, &oo))) {
+      r.covariance(3, 3) = oo;
+    }
+    if (ok && c.lever_arm && c.time_offset && (ok = covariance.GetCovarianceBlock(lever, offset, lo.data()))) {
+      r.covariance.topRightCorner<3, 1>() = lo;
+      r.covariance.bottomLeftCorner<1, 3>() = lo.transpose();
+    }
+    r.covariance_ok = ok && r.covariance.allFinite();
+  }
+  r.covariance_s = secondsSince(t0);
+  return r;
+}
+
 }  // namespace
 
 std::vector<ekf::FilterState> deadReckonedNodes(const NodeSchedule& schedule,
@@ -144,9 +189,11 @@ std::vector<ekf::FilterState> filterNodes(const NodeSchedule& schedule, const im
   return at.out;
 }
 
-BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
-                     const ekf::FilterState& initial, const ekf::StateMatrix& P0,
-                     const SmootherOptions& options) {
+namespace {
+
+BatchResult runBatchOnce(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
+                         const ekf::FilterState& initial, const ekf::StateMatrix& P0,
+                         const SmootherOptions& options) {
   const auto t_build = std::chrono::steady_clock::now();
   BatchResult result;
   result.schedule = buildSchedule(log, gnss, initial.nav.t, options);
@@ -224,6 +271,51 @@ BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
     }
   }
   stats.covariance_s = secondsSince(t_cov);
+  if (graph.calibrating()) result.calibration = calibrationResult(graph, options);
+  return result;
+}
+
+}  // namespace
+
+// With the time offset estimated: while the estimate is far from the offset the
+// graph is linearized about (the first-order shift of core/antenna_model.h
+// loses accuracy as delta^2 and, for the lever arm's rotation, delta), move the
+// GNSS epochs by the difference on the IMU time (an epoch stamped t_g belongs to
+// the IMU stamp t_g - delta: the IMU log, the start and the output epochs stay)
+// and solve again, the prior staying on the configured value.
+BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
+                     const ekf::FilterState& initial, const ekf::StateMatrix& P0,
+                     const SmootherOptions& options) {
+  BatchResult result = runBatchOnce(log, gnss, initial, P0, options);
+  const CalibrationOptions& c = options.calibrate;
+  result.stats.calibration_passes = c.any() ? 1 : 0;
+  if (!c.time_offset) return result;
+  SmootherOptions o = options;
+  std::vector<GnssEpoch> moved = gnss;
+  int passes = 1;
+  double build_s = result.stats.build_s, solve_s = result.stats.solve_s;
+  for (int k = 0; k < c.max_relinearizations && result.stats.failure.empty() && result.calibration;
+       ++k) {
+    const double shift = result.calibration->time_offset_s - o.calibrate.time_offset0;
+    if (!(std::abs(shift) > c.relinearize_above_s)) break;
+    const std::int64_t shift_ns = std::llround(shift * 1e9);
+    for (GnssEpoch& e : moved) e.t = e.t.plusNanoseconds(-shift_ns);
+    o.calibrate.time_offset0 += static_cast<double>(shift_ns) * 1e-9;
+    // The start's position came from the GNSS epoch stamped t0 (an alignment), which now sits at
+    // t0 - s on the IMU time (s, the shift so far): the state at t0 is that plus v s.
+    ekf::FilterState start = initial;
+    start.nav.p_llh = geodesy::llhPlusNed(
+        initial.nav.p_llh, initial.nav.v_eb_n * (o.calibrate.time_offset0 - c.time_offset0));
+    BatchResult next = runBatchOnce(log, moved, start, P0, o);
+    if (!next.stats.failure.empty()) break;  // keep the last good solve
+    result = std::move(next);
+    ++passes;
+    build_s += result.stats.build_s;
+    solve_s += result.stats.solve_s;
+  }
+  result.stats.calibration_passes = passes;
+  result.stats.build_s = build_s;
+  result.stats.solve_s = solve_s;
   return result;
 }
 

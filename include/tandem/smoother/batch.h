@@ -7,10 +7,18 @@
 //   3. per-node marginal covariance by ceres::Covariance (return value checked;
 //      on failure the chain's block-tridiagonal information is used and the
 //      fallback reported), in the filter's error coordinates.
+// Calibration (options.calibrate): the lever arm and the time offset as shared
+// blocks (ChainGraph); with the time offset, the whole solve is repeated with
+// the GNSS epochs moved onto the IMU time by the estimate while it moves more than
+// calibrate.relinearize_above_s (stats.calibration_passes), then the
+// calibration's covariance by ceres::Covariance over its blocks.
 // Initial values (options.initializer): the filter's forward pass (ekf::Ekf,
 // feedback, the same noise and measurement options) sampled at the node times,
 // or dead reckoning with GNSS position/velocity resets. Either only starts the
 // solver: the estimate is the minimum of the factor graph.
+#include <algorithm>
+#include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,14 +48,34 @@ struct BatchStats {
   std::string covariance_method;  // "ceres", "chain", "chain (ceres::Covariance failed)", "none"
   bool covariance_ok = false;
   double build_s = 0.0, solve_s = 0.0, covariance_s = 0.0;
+  int calibration_passes = 0;  // options.calibrate: 1 + solves with the GNSS epochs moved by the estimate
   std::string solver_report;  // Ceres' FullReport of the first solve
   std::string failure;        // non-empty: a solve failed (non-finite state or cost); the nodes are not usable
+};
+
+// options.calibrate: the estimates, their priors and the marginal covariance
+// of the calibration blocks (ceres::Covariance over those blocks only, in the
+// order [lever arm x, y, z, time offset]; a block not estimated has zero rows).
+struct CalibrationResult {
+  bool time_offset = false;  // estimated
+  bool lever_arm = false;
+  double time_offset_s = 0.0, time_offset_prior_s = 0.0, time_offset_prior_std_s = 0.0;
+  Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero(), lever_arm_prior_m = Eigen::Vector3d::Zero();
+  double lever_arm_prior_std_m = 0.0;
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
+  bool covariance_ok = false;  // ceres::Covariance succeeded (else the std are not known)
+  double covariance_s = 0.0;
+  double timeOffsetStd() const { return std::sqrt(std::max(covariance(3, 3), 0.0)); }
+  Eigen::Vector3d leverArmStd() const {
+    return covariance.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
+  }
 };
 
 struct BatchResult {
   NodeSchedule schedule;
   std::vector<NodeEstimate> nodes;
   BatchStats stats;
+  std::optional<CalibrationResult> calibration;  // options.calibrate.any()
 };
 
 BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
