@@ -37,7 +37,7 @@ Result<AtomicTextFile> AtomicTextFile::open(const std::string& path) {
   if (out.file_ == nullptr) {
     return fileError(path, 0, std::string("cannot open for writing (") + std::strerror(open_errno) + ")");
   }
-  out.buffer_.reserve(kFlushBytes + 4096);
+  out.buffer_.reset(new char[kCapacity]);  // not zeroed: every byte is written before it is read
   return out;
 }
 
@@ -46,6 +46,7 @@ AtomicTextFile::AtomicTextFile(AtomicTextFile&& other) noexcept
       tmp_path_(std::move(other.tmp_path_)),
       file_(std::exchange(other.file_, nullptr)),
       buffer_(std::move(other.buffer_)),
+      size_(std::exchange(other.size_, 0)),
       failed_(other.failed_),
       pending_slot_(std::exchange(other.pending_slot_, -1)) {}
 
@@ -56,6 +57,7 @@ AtomicTextFile& AtomicTextFile::operator=(AtomicTextFile&& other) noexcept {
     tmp_path_ = std::move(other.tmp_path_);
     file_ = std::exchange(other.file_, nullptr);
     buffer_ = std::move(other.buffer_);
+    size_ = std::exchange(other.size_, 0);
     failed_ = other.failed_;
     pending_slot_ = std::exchange(other.pending_slot_, -1);
   }
@@ -73,21 +75,78 @@ void AtomicTextFile::discard() {
 }
 
 void AtomicTextFile::flush() {
-  if (file_ == nullptr || buffer_.empty()) return;
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) failed_ = true;
-  buffer_.clear();
+  if (size_ == 0) return;
+  if (file_ == nullptr || std::fwrite(buffer_.get(), 1, size_, file_) != size_) failed_ = true;
+  size_ = 0;
+}
+
+void AtomicTextFile::append(std::string_view text) {
+  if (text.size() > kCapacity - size_) flush();
+  if (text.size() > kCapacity) {  // a block of its own
+    if (file_ == nullptr || std::fwrite(text.data(), 1, text.size(), file_) != text.size()) failed_ = true;
+    return;
+  }
+  std::memcpy(buffer_.get() + size_, text.data(), text.size());
+  size_ += text.size();
+  if (size_ >= kFlushBytes) flush();
 }
 
 void AtomicTextFile::appendExact(double value) {
-  char text[32];
-  const auto result = std::to_chars(text, text + sizeof(text), value);
-  buffer_.append(text, result.ptr);
+  constexpr std::size_t kMax = 32;  // the shortest round-trip text of a double is at most 24 characters
+  reserve(kMax);
+  char* out = buffer_.get() + size_;
+  size_ += static_cast<std::size_t>(std::to_chars(out, out + kMax, value).ptr - out);
 }
 
+namespace {
+
+// Two digits per division (the classic 00..99 table).
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// Writes sign, the digits of `scaled` with a point before the last `decimals` digits (at least one
+// digit before it) to out; returns the end. out must have 48 bytes of room.
+char* writeScaled(long long scaled, int decimals, char* out) {
+  // Digits right-aligned at the end of the first half of `digits`, so that fixed 24-byte copies from
+  // anywhere in that half stay inside the array (fixed-size copies compile to a few moves).
+  char digits[48] = {};
+  char* const end = digits + 24;
+  char* p = end;
+  unsigned long long m = static_cast<unsigned long long>(scaled < 0 ? -scaled : scaled);
+  while (m >= 100) {
+    const unsigned pair = static_cast<unsigned>(m % 100);
+    m /= 100;
+    p -= 2;
+    std::memcpy(p, kDigitPairs + 2 * pair, 2);
+  }
+  if (m >= 10) {
+    p -= 2;
+    std::memcpy(p, kDigitPairs + 2 * m, 2);
+  } else {
+    *--p = static_cast<char>('0' + m);
+  }
+  while (end - p < decimals + 1) *--p = '0';  // "0.000123": zeros up to the first significant digit
+  const auto n = static_cast<std::size_t>(end - p);
+  const std::size_t whole = n - static_cast<std::size_t>(decimals);
+  if (scaled < 0) *out++ = '-';
+  std::memcpy(out, p, 24);  // the whole digits (and more)
+  if (decimals == 0) return out + n;
+  std::memcpy(out + whole + 1, p + whole, 24);  // the decimals, one place on
+  out[whole] = '.';
+  return out + n + 1;
+}
+
+}  // namespace
+
 void AtomicTextFile::appendFixed(double value, int decimals) {
-  // Fast path: scale to an integer and print its digits (libstdc++ 12's fixed
-  // to_chars costs ~10x more). Exact to the last printed digit up to one ulp of
-  // value * 10^decimals, far below the printed resolution.
+  constexpr std::size_t kMax = 64;
+  reserve(kMax);
+  char* out = buffer_.get() + size_;
+  // Fast path: scale to an integer and print its digits (libstdc++ 12's fixed to_chars costs ~10x
+  // more). Exact to the last printed digit up to one ulp of value * 10^decimals, far below the printed
+  // resolution.
   static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9,
                                       1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16};
   if (decimals >= 0 && decimals <= 16 && std::isfinite(value) &&
@@ -95,48 +154,22 @@ void AtomicTextFile::appendFixed(double value, int decimals) {
     const double scaled_value = value * kPow10[decimals];
     // Round half away from zero without the libm call.
     const long long scaled = static_cast<long long>(scaled_value < 0 ? scaled_value - 0.5 : scaled_value + 0.5);
-    unsigned long long magnitude = static_cast<unsigned long long>(scaled < 0 ? -scaled : scaled);
-    // Two digits per division (the classic 00..99 table).
-    static constexpr char kPairs[] =
-        "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-        "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-        "8081828384858687888990919293949596979899";
-    char text[32];
-    char* p = text + sizeof(text);
-    int i = 0;
-    for (; i + 1 < decimals; i += 2) {
-      const unsigned pair = static_cast<unsigned>(magnitude % 100);
-      magnitude /= 100;
-      *--p = kPairs[2 * pair + 1];
-      *--p = kPairs[2 * pair];
-    }
-    if (i < decimals) {
-      *--p = static_cast<char>('0' + magnitude % 10);
-      magnitude /= 10;
-    }
-    if (decimals > 0) *--p = '.';
-    do {
-      *--p = static_cast<char>('0' + magnitude % 10);
-      magnitude /= 10;
-    } while (magnitude > 0);
-    if (scaled < 0) *--p = '-';
-    buffer_.append(p, static_cast<std::size_t>(text + sizeof(text) - p));
+    size_ += static_cast<std::size_t>(writeScaled(scaled, decimals, out) - out);
     return;
   }
-  char text[64];
-  const auto result =
-      std::to_chars(text, text + sizeof(text), value, std::chars_format::fixed, decimals);
+  const auto result = std::to_chars(out, out + kMax, value, std::chars_format::fixed, decimals);
   if (result.ec != std::errc()) {  // |value| too large for the buffer: not a navigation value
     appendExact(value);
     return;
   }
-  buffer_.append(text, result.ptr);
+  size_ += static_cast<std::size_t>(result.ptr - out);
 }
 
 void AtomicTextFile::appendSeconds(Timestamp t) {
+  reserve(48);
   std::int64_t ns = t.ns();
   if (ns < 0) {
-    buffer_.push_back('-');
+    buffer_[size_++] = '-';
     ns = -ns;
   }
   appendInt(static_cast<long long>(ns / kNanosecondsPerSecond));
@@ -148,14 +181,16 @@ void AtomicTextFile::appendSeconds(Timestamp t) {
   }
   int keep = 9;
   while (keep > 3 && frac[keep - 1] == '0') --keep;
-  buffer_.push_back('.');
-  buffer_.append(frac, static_cast<std::size_t>(keep));
+  buffer_[size_++] = '.';
+  std::memcpy(buffer_.get() + size_, frac, static_cast<std::size_t>(keep));
+  size_ += static_cast<std::size_t>(keep);
 }
 
 void AtomicTextFile::appendInt(long long value) {
-  char text[24];
-  const auto result = std::to_chars(text, text + sizeof(text), value);
-  buffer_.append(text, result.ptr);
+  constexpr std::size_t kMax = 24;
+  reserve(kMax);
+  char* out = buffer_.get() + size_;
+  size_ += static_cast<std::size_t>(std::to_chars(out, out + kMax, value).ptr - out);
 }
 
 Status AtomicTextFile::commit() {

@@ -11,6 +11,7 @@
 // remembered and reported by commit().
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -29,15 +30,15 @@ class AtomicTextFile {
   ~AtomicTextFile();
 
   // Appends to the buffer (flushed to disk in large blocks).
-  void append(std::string_view text) {
-    buffer_.append(text.data(), text.size());
-    if (buffer_.size() >= kFlushBytes) flush();
+  void append(std::string_view text);
+  void appendChar(char c) {
+    reserve(1);
+    buffer_[size_++] = c;
   }
-  void appendChar(char c) { buffer_.push_back(c); }
   // Ends a row: '\n', then a block write when the buffer is full.
   void endLine() {
-    buffer_.push_back('\n');
-    if (buffer_.size() >= kFlushBytes) flush();
+    appendChar('\n');
+    if (size_ >= kFlushBytes) flush();
   }
 
   // Shortest text that reads back to exactly the same double.
@@ -55,12 +56,19 @@ class AtomicTextFile {
   AtomicTextFile() = default;
   void flush();
   void discard();
+  // Room for n more bytes at buffer_ + size_ (flushes first when the block is full).
+  void reserve(std::size_t n) {
+    if (size_ + n > kCapacity) flush();
+  }
 
   static constexpr std::size_t kFlushBytes = 1 << 20;
+  // The block plus room for a row's last values: numbers are written straight into the buffer.
+  static constexpr std::size_t kCapacity = kFlushBytes + 4096;
   std::string path_;
   std::string tmp_path_;
   std::FILE* file_ = nullptr;
-  std::string buffer_;
+  std::unique_ptr<char[]> buffer_;
+  std::size_t size_ = 0;
   bool failed_ = false;
   int pending_slot_ = -1;  // in the signal-cleanup table (pending_files.h)
 };
