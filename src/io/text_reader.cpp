@@ -106,7 +106,19 @@ void LineReader::rewind() {
 
 namespace {
 
-inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+// Byte classes for the splitter: one table load per byte instead of six comparisons.
+enum CharClass : unsigned char { kOther = 0, kSpace = 1, kComma = 2 };
+struct CharClasses {
+  unsigned char of[256] = {};
+  constexpr CharClasses() {
+    for (const char c : {' ', '\t', '\r', '\v', '\f'}) of[static_cast<unsigned char>(c)] = kSpace;
+    of[static_cast<unsigned char>(',')] = kComma;
+  }
+};
+constexpr CharClasses kClasses;
+
+inline unsigned char classOf(char c) { return kClasses.of[static_cast<unsigned char>(c)]; }
+inline bool isSpace(char c) { return classOf(c) == kSpace; }
 
 }  // namespace
 
@@ -144,7 +156,7 @@ void splitFields(std::string_view line, std::vector<std::string_view>& fields) {
       continue;
     }
     const char* start = p;
-    while (p < end && !isSpace(*p) && *p != ',') ++p;
+    while (p < end && classOf(*p) == kOther) ++p;
     fields.emplace_back(start, static_cast<std::size_t>(p - start));
     state = State::kAfterField;
   }
