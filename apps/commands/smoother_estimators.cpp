@@ -175,6 +175,7 @@ Status runSmootherEstimators(const io::RunConfig& config, const RunInputs& input
   if (!options) return options.error();
   const smoother::SmootherOptions& o = options.value();
   const FilterSetup& start = setup.value();
+  out << "smoother: start at " << start.state.nav.t.seconds() << " s: " << start.how << "\n";
   const auto open = [](const std::string& path) {
     return io::TrajectoryWriter::open(path, io::TrajectoryWriter::Format::kTandemCsv,
                                       estimateColumnNames());

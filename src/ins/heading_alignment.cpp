@@ -81,26 +81,33 @@ Result<AlignmentResult> alignByYawGsf(const imu::ImuLog& log, const std::vector<
                                       const AlignmentOptions& options, Timestamp static_end,
                                       const Eigen::Vector2d& level, bool levelled, AlignmentResult partial) {
   // The first epoch after the static start with a velocity.
-  std::size_t k0 = 0;
+  // The fallback start, when the heading never converges: the first epoch inside the IMU log (a static
+  // log starts there too, not at the end of its static "start").
+  const Timestamp log_start = log.front().t.plusSeconds(-log.front().dt);
+  std::size_t k_first = 0;
+  while (k_first < gnss.size() && gnss[k_first].t < log_start) ++k_first;
+  if (k_first >= gnss.size() || gnss[k_first].t >= log.back().t) {
+    return Error{"alignment: no GNSS epoch inside the IMU log"};
+  }
+  // The first epoch after the static start with a velocity: the estimator starts there.
+  std::size_t k0 = k_first;
   while (k0 < gnss.size() && (gnss[k0].t < static_end || !gnssVelocity(gnss, k0))) ++k0;
-  if (k0 >= gnss.size()) return Error{"alignment: no GNSS epoch with a velocity (own or differenced) in the IMU log"};
-  const Eigen::Vector3d v0 = *gnssVelocity(gnss, k0);
+  const bool have_k0 = k0 < gnss.size() && gnss[k0].t < log.back().t;
+  const Eigen::Vector3d v0 = have_k0 ? *gnssVelocity(gnss, k0) : Eigen::Vector3d::Zero();
 
   YawGsfOptions o;
   o.models = options.gsf_models;
   o.gyro_bias = partial.gyro_bias;
   o.p_b_a_b = options.p_b_a_b;
-  o.lat = gnss[k0].p_llh.x();
+  o.lat = gnss[k_first].p_llh.x();
   if (levelled) o.settle_s = 0.0;
   // After a static start the mean gyro is the bias estimate (residual ~ ARW / sqrt(T)); else the prior.
   if (!levelled && options.gyro_bias_std > 0.0) o.yaw_bias_std = options.gyro_bias_std;
   if (levelled) o.yaw_bias_std = 0.1 * o.yaw_bias_std;
   // The tilt loop's steady error is the horizontal gyro bias over its gain: keep it below 2 deg.
   if (!levelled) o.tilt_gain = std::max(o.tilt_gain, options.gyro_bias_std / 0.035);
-  const Timestamp t0 = gnss[k0].t;
   YawGsf gsf(o, startLevel(log, static_end, level, levelled), v0.head<2>());
 
-  // Snapshot at the first epoch: the start when the heading never converges.
   AlignmentResult result = partial;
   auto fill = [&](std::size_t k, const Eigen::Vector3d& v_ant) {
     result.state.t = gnss[k].t;
@@ -109,10 +116,20 @@ Result<AlignmentResult> alignByYawGsf(const imu::ImuLog& log, const std::vector<
     result.state.v_eb_n = v_ant;  // the lever-arm rate term is below the velocity std at the start
     result.yaw_std = std::sqrt(gsf.yawVariance());
   };
+  auto notObserved = [&]() {
+    result.heading_converged = false;
+    result.method = (levelled ? "static levelling over " + std::to_string(partial.static_duration) + " s, " : std::string()) +
+                    "heading NOT observed by the end of the log (no horizontal acceleration seen): started at " +
+                    std::to_string(result.state.t.seconds()) + " s with yaw std " + degrees(*result.yaw_std) + " deg";
+    return result;
+  };
+  // A static start keeps its levelled attitude back to the first epoch (the flat prior's yaw).
+  if (k_first < k0) fill(k_first, gnss[k_first].has_velocity ? gnss[k_first].v_n : Eigen::Vector3d::Zero());
+  if (!have_k0) return notObserved();
+  const Timestamp t0 = gnss[k0].t;
   std::size_t next = 0;
   propagate(gsf, log, next, static_end, t0);
-  fill(k0, v0);
-  result.heading_converged = false;
+  if (k_first == k0) fill(k0, v0);
 
   Timestamp t_prev = t0;
   std::deque<std::pair<Timestamp, Eigen::Vector3d>> history{{t0, v0}};
@@ -147,10 +164,7 @@ Result<AlignmentResult> alignByYawGsf(const imu::ImuLog& log, const std::vector<
       return result;
     }
   }
-  result.method = (levelled ? "static levelling over " + std::to_string(partial.static_duration) + " s, " : std::string()) +
-                  "heading NOT observed by the end of the log (no horizontal acceleration seen): started at " +
-                  std::to_string(result.state.t.seconds()) + " s with yaw std " + degrees(*result.yaw_std) + " deg";
-  return result;
+  return notObserved();
 }
 
 }  // namespace tandem::ins::detail

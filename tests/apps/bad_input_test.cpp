@@ -190,6 +190,30 @@ TEST(BadInput, GnssStartingBeforeTheImuRunsWithAWarning) {
   expectNoTemporaries(tmp.path() / "out");
 }
 
+// Issue 11 item 5: no attitude and a log that never shows the heading (static throughout): every
+// estimator runs from a wide yaw std and says so, rather than stopping.
+TEST(BadInput, AStaticLogWithoutAttitudeRunsAndSaysTheHeadingIsUnknown) {
+  const TempDir tmp;
+  const fs::path data = testing::simulateInto(
+      tmp.path(), "name: parked\nseed: 8\nstart_time_s: 1000.0\n"
+                  "initial: {lat_deg: 45.0, lon_deg: 7.0, h_m: 300.0, yaw_deg: 30.0}\n"
+                  "imu: {rate_hz: 100, grade: automotive}\n"
+                  "gnss: {rate_hz: 1, lever_arm_m: [0.5, 0.1, -1.0]}\n"
+                  "segments:\n  - {type: static, duration_s: 40}\n");
+  editConfig(data / "config.yaml", "rpy_deg:", "");
+  editConfig(data / "config.yaml", "align:", "  align: motion");
+  const Outcome r = run(data / "config.yaml", {"ekf", "rts", "window", "batch"}, tmp.path() / "out");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("ekf: start at"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("heading NOT observed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("smoother: start at"), std::string::npos) << r.out;
+  for (const char* f : {"ekf.csv", "rts.csv", "window.csv", "batch.csv"}) {
+    const std::vector<std::string> rows = lines(readAll((tmp.path() / "out" / f).string()));
+    EXPECT_GT(rows.size(), 3000u) << f;
+    for (std::size_t i = 1; i < rows.size(); i += 500) EXPECT_EQ(rows[i].find("nan"), std::string::npos) << f << rows[i];
+  }
+}
+
 // 5, 6. No overlap between the logs, after a time offset or otherwise: an error that gives both spans.
 TEST(BadInput, NoImuGnssOverlapIsAnError) {
   const TempDir tmp;
