@@ -56,8 +56,9 @@ struct Track : FilterObserver {
 };
 
 // drive600 with the sensor model the filter assumes (as the Monte Carlo test).
-sim::Scenario matchedDrive(imu::ImuGrade grade, std::uint64_t seed, double yaw_deg) {
+sim::Scenario matchedDrive(imu::ImuGrade grade, std::uint64_t seed, double yaw_deg, bool static_start) {
   sim::Scenario s = testing::drive600(grade, seed);
+  if (!static_start) s.segments.erase(s.segments.begin());  // drive off at once: no static levelling
   s.initial_yaw = yaw_deg * units::kDegToRad;
   const imu::ImuNoise n = imu::noisePreset(grade);
   imu::ImuErrorModel m = *s.imu_errors;
@@ -106,22 +107,22 @@ double meanOf(const std::vector<double>& v) {
   return v.empty() ? 0.0 : s / v.size();
 }
 
-TEST(AnyStart, TwelveHeadingsConvergeAndStayConsistent) {
+void twelveHeadings(bool static_start) {
   for (imu::ImuGrade grade : {imu::ImuGrade::kAutomotive, imu::ImuGrade::kConsumer}) {
     std::vector<double> nees_sum, nees_true_sum;
     double worst_converge = 0.0;
     for (int i = 0; i < kHeadings; ++i) {
       const double yaw_deg = -165.0 + 30.0 * i;
-      auto sim = sim::simulate(matchedDrive(grade, 3000 + i, yaw_deg));
+      auto sim = sim::simulate(matchedDrive(grade, 3000 + i, yaw_deg, static_start));
       ASSERT_TRUE(sim.ok()) << sim.error().message;
       Track any(sim.value()), truth(sim.value());
       double align_at = 0.0;
       runFrom(sim.value(), grade, false, any, &align_at);
       runFrom(sim.value(), grade, true, truth, nullptr);
-      std::printf("%s yaw %7.1f: aligned at %5.1f s, converged (|dyaw| < 3 sigma, sigma < 2 deg) at %6.1f s, "
+      std::printf("%s%s yaw %7.1f: aligned at %5.1f s, converged (|dyaw| < 3 sigma, sigma < 2 deg) at %6.1f s, "
                   "max horizontal error after %6.2f m (true start %6.2f m), yaw inside 3 sigma %.4f (true start %.4f), "
                   "mean NEES %5.2f (true start %5.2f)\n",
-                  imu::gradeName(grade), yaw_deg, align_at, any.converged_at, any.max_error_after,
+                  static_start ? "" : "moving ", imu::gradeName(grade), yaw_deg, align_at, any.converged_at, any.max_error_after,
                   truth.max_error_after, any.yawInside(), truth.yawInside(), meanOf(any.nees), meanOf(truth.nees));
       // The yaw error is as often inside its 3 sigma as from the true start (both see the same drive).
       EXPECT_GT(any.yawInside(), truth.yawInside() - 0.02) << yaw_deg;
@@ -152,6 +153,9 @@ TEST(AnyStart, TwelveHeadingsConvergeAndStayConsistent) {
     EXPECT_GT(inside(nees_sum), 0.8);
   }
 }
+
+TEST(AnyStart, TwelveHeadingsConvergeAndStayConsistent) { twelveHeadings(true); }
+TEST(AnyStart, TwelveHeadingsFromAStartInMotion) { twelveHeadings(false); }
 
 }  // namespace
 }  // namespace tandem::ekf
