@@ -12,28 +12,14 @@
 #include <sstream>
 
 #include "../io/io_test_support.h"
+#include "calibration_file.h"
 #include "commands/run_command.h"
 #include "commands/sim_command.h"
 
 namespace tandem::app {
 namespace {
 
-struct Estimate {
-  double dt = 0.0, dt_std = 0.0;
-  Eigen::Vector3d lever = Eigen::Vector3d::Zero(), lever_std = Eigen::Vector3d::Zero();
-};
-
-Estimate readCalibration(const std::string& path) {
-  const YAML::Node y = YAML::LoadFile(path);
-  Estimate e;
-  e.dt = y["imu"]["time_offset_s"].as<double>();
-  e.dt_std = y["std"]["imu"]["time_offset_s"].as<double>();
-  for (int k = 0; k < 3; ++k) {
-    e.lever[k] = y["gnss"]["lever_arm_m"][k].as<double>();
-    e.lever_std[k] = y["std"]["gnss"]["lever_arm_m"][k].as<double>();
-  }
-  return e;
-}
+using testing::readCalibration;
 
 TEST(CalibrationApp, RecoversTheSimulatedValuesAndTheCalibratedConfigStays) {
   io::testing::TempDir dir;
@@ -61,7 +47,7 @@ TEST(CalibrationApp, RecoversTheSimulatedValuesAndTheCalibratedConfigStays) {
   std::printf("%s", out.str().c_str());
   EXPECT_NE(out.str().find("calibration (batch): time offset"), std::string::npos);
   EXPECT_NE(out.str().find("moved"), std::string::npos);
-  const Estimate first = readCalibration(dir.file("first/calibration.yaml"));
+  const testing::CalibrationEstimate first = readCalibration(dir.file("first/calibration.yaml"));
   const Eigen::Vector3d lever_true(1.72, 0.30, -1.49);
   EXPECT_LE(std::abs(first.dt), 3.0 * first.dt_std) << first.dt;
   for (int k = 0; k < 3; ++k) {
@@ -73,7 +59,7 @@ TEST(CalibrationApp, RecoversTheSimulatedValuesAndTheCalibratedConfigStays) {
   std::ostringstream out2, err2;
   ASSERT_EQ(runCommand(run, out2, err2), 0) << err2.str();
   std::printf("%s", out2.str().c_str());
-  const Estimate second = readCalibration(dir.file("second/calibration.yaml"));
+  const testing::CalibrationEstimate second = readCalibration(dir.file("second/calibration.yaml"));
   EXPECT_LE(std::abs(second.dt - first.dt), first.dt_std);
   for (int k = 0; k < 3; ++k) {
     EXPECT_LE(std::abs(second.lever[k] - first.lever[k]), first.lever_std[k]) << "axis " << k;

@@ -12,27 +12,13 @@
 #include <sstream>
 
 #include "../io/io_test_support.h"
+#include "calibration_file.h"
 #include "commands/run_command.h"
 
 namespace tandem::app {
 namespace {
 
-struct Estimate {
-  double dt = 0.0, dt_std = 0.0;
-  double lever[3] = {0, 0, 0}, lever_std[3] = {0, 0, 0};
-};
-
-Estimate readCalibration(const std::string& path) {
-  const YAML::Node y = YAML::LoadFile(path);
-  Estimate e;
-  e.dt = y["imu"]["time_offset_s"].as<double>();
-  e.dt_std = y["std"]["imu"]["time_offset_s"].as<double>();
-  for (int k = 0; k < 3; ++k) {
-    e.lever[k] = y["gnss"]["lever_arm_m"][k].as<double>();
-    e.lever_std[k] = y["std"]["gnss"]["lever_arm_m"][k].as<double>();
-  }
-  return e;
-}
+using testing::readCalibration;
 
 TEST(CalibrationDrive0708, EstimatesPrintedAndTheRerunStays) {
   io::testing::TempDir dir;
@@ -56,7 +42,7 @@ TEST(CalibrationDrive0708, EstimatesPrintedAndTheRerunStays) {
   run.out_dir = dir.file("first");
   std::ostringstream out, err;
   ASSERT_EQ(runCommand(run, out, err), 0) << err.str();
-  const Estimate e = readCalibration(dir.file("first/calibration.yaml"));
+  const testing::CalibrationEstimate e = readCalibration(dir.file("first/calibration.yaml"));
   std::printf("drive_0708 batch: time offset %.4f +- %.4f s (bundled -0.125: %.1f sigma); lever arm "
               "[%.3f %.3f %.3f] +- [%.3f %.3f %.3f] m (bundled [0, -0.05, 0])\n",
               e.dt, e.dt_std, (e.dt + 0.125) / e.dt_std, e.lever[0], e.lever[1], e.lever[2], e.lever_std[0],
@@ -69,7 +55,7 @@ TEST(CalibrationDrive0708, EstimatesPrintedAndTheRerunStays) {
   run.out_dir = dir.file("second");
   std::ostringstream out2, err2;
   ASSERT_EQ(runCommand(run, out2, err2), 0) << err2.str();
-  const Estimate again = readCalibration(dir.file("second/calibration.yaml"));
+  const testing::CalibrationEstimate again = readCalibration(dir.file("second/calibration.yaml"));
   EXPECT_LE(std::abs(again.dt - e.dt), e.dt_std);
   for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(again.lever[k] - e.lever[k]), e.lever_std[k]) << k;
 }
