@@ -1,14 +1,12 @@
 #include "commands/calibration_outputs.h"
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
-#include "tandem/io/calibration_config.h"
-
 namespace tandem::app {
-namespace {
 
-io::CalibrationEstimates calibrationEstimates(const smoother::CalibrationResult& c) {
+io::CalibrationEstimates batchCalibrationEstimates(const smoother::CalibrationResult& c) {
   io::CalibrationEstimates e;
   e.estimator = "batch";
   if (c.time_offset) {
@@ -26,63 +24,87 @@ io::CalibrationEstimates calibrationEstimates(const smoother::CalibrationResult&
   return e;
 }
 
-}  // namespace
+io::CalibrationEstimates filterCalibrationEstimates(const ekf::Ekf& filter, double configured_time_offset_s) {
+  const ekf::CalibrationLayout& layout = filter.calibrationLayout();
+  const ekf::CalibrationStateOptions& o = filter.options().calibrate;
+  const ekf::CalibrationValues v = filter.calibration();
+  const ekf::CalMatrix& P = filter.calibrationCovariance();
+  io::CalibrationEstimates e;
+  e.estimator = "ekf";
+  e.time_offset_prior_s = configured_time_offset_s;
+  if (layout.time_offset >= 0) {
+    e.time_offset_s = configured_time_offset_s + v.delta;
+    e.time_offset_std_s = std::sqrt(std::max(P(layout.time_offset, layout.time_offset), 0.0));
+    e.time_offset_prior_std_s = o.time_offset_std;
+  }
+  e.lever_arm_prior_m = filter.options().p_b_a_b;
+  e.lever_arm_prior_std_m = o.lever_arm_std;
+  if (layout.lever_arm >= 0) {
+    e.lever_arm_m = v.p_b_a_b;
+    e.lever_arm_std_m = P.diagonal().segment<3>(layout.lever_arm).cwiseMax(0.0).cwiseSqrt();
+  }
+  return e;
+}
 
-// "calibration: time offset ... s +- ... (moved ... from the prior ...); lever arm ...".
-std::string calibrationSummary(const smoother::CalibrationResult& c, int passes) {
+std::string calibrationSummary(const io::CalibrationEstimates& e) {
   std::ostringstream s;
   s.precision(4);
-  s << "calibration (batch):";
-  if (!c.covariance_ok) s << " [ceres::Covariance failed: std unknown]";
-  if (c.time_offset) {
-    const double sd = c.timeOffsetStd();
-    s << " time offset " << c.time_offset_s << " s +- " << sd << " (moved "
-      << c.time_offset_s - c.time_offset_prior_s << " s from the prior "
-      << c.time_offset_prior_s << " +- " << c.time_offset_prior_std_s << ", "
-      << io::observabilityNote(sd, c.time_offset_prior_std_s) << ")";
+  s << "calibration (" << e.estimator << "):";
+  if (e.time_offset_s) {
+    const double sd = e.time_offset_std_s.value_or(NAN);
+    const double prior_sd = e.time_offset_prior_std_s.value_or(NAN);
+    s << " time offset " << *e.time_offset_s << " s +- " << sd << " (moved " << *e.time_offset_s - e.time_offset_prior_s
+      << " s from the prior " << e.time_offset_prior_s << " +- " << prior_sd << ", "
+      << io::observabilityNote(sd, prior_sd) << ")";
   }
-  if (c.lever_arm) {
-    const Eigen::Vector3d sd = c.leverArmStd();
-    const Eigen::Vector3d moved = c.lever_arm_m - c.lever_arm_prior_m;
-    const auto vec = [&s](const Eigen::Vector3d& v) {
-      s << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
-    };
-    s << (c.time_offset ? ";" : "") << " lever arm ";
-    vec(c.lever_arm_m);
+  if (e.lever_arm_m) {
+    const Eigen::Vector3d sd = e.lever_arm_std_m.value_or(Eigen::Vector3d::Constant(NAN));
+    const Eigen::Vector3d moved = *e.lever_arm_m - e.lever_arm_prior_m;
+    const auto vec = [&s](const Eigen::Vector3d& v) { s << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]"; };
+    s << (e.time_offset_s ? ";" : "") << " lever arm ";
+    vec(*e.lever_arm_m);
     s << " m +- ";
     vec(sd);
     s << " (moved ";
     vec(moved);
     s << " m from the prior ";
-    vec(c.lever_arm_prior_m);
-    s << " +- " << c.lever_arm_prior_std_m << "; x/y/z "
-      << io::observabilityNote(sd.x(), c.lever_arm_prior_std_m) << "/"
-      << io::observabilityNote(sd.y(), c.lever_arm_prior_std_m) << "/"
-      << io::observabilityNote(sd.z(), c.lever_arm_prior_std_m) << ")";
+    vec(e.lever_arm_prior_m);
+    s << " +- " << e.lever_arm_prior_std_m << "; x/y/z " << io::observabilityNote(sd.x(), e.lever_arm_prior_std_m)
+      << "/" << io::observabilityNote(sd.y(), e.lever_arm_prior_std_m) << "/"
+      << io::observabilityNote(sd.z(), e.lever_arm_prior_std_m) << ")";
   }
-  s << "; " << passes << (passes == 1 ? " pass" : " passes (GNSS epochs moved by the estimate)")
-    << ", " << c.covariance_s << " s of covariance";
+  return s.str();
+}
+
+std::string calibrationSummary(const smoother::CalibrationResult& c, int passes) {
+  std::ostringstream s;
+  s.precision(4);
+  s << calibrationSummary(batchCalibrationEstimates(c));
+  if (!c.covariance_ok) s << " [ceres::Covariance failed: std unknown]";
+  s << "; " << passes << (passes == 1 ? " pass" : " passes (GNSS epochs moved by the estimate)") << ", "
+    << c.covariance_s << " s of covariance";
   return s.str();
 }
 
 // calibration.yaml and calibrated_config.yaml: both or neither.
-Status writeCalibrationOutputs(const io::RunConfig& config, const smoother::CalibrationResult& c,
-                               const SmootherOutputs& outputs) {
-  if (!c.covariance_ok) {
-    return Error{"batch: the calibration's covariance (ceres::Covariance) failed: "
-                 "calibration.yaml not written"};
-  }
-  const io::CalibrationEstimates e = calibrationEstimates(c);
-  if (Status st = io::writeRunConfig(outputs.calibrated_config_path, io::calibratedConfig(config, e));
-      !st) {
-    return st;
-  }
-  if (Status st = io::writeCalibrationFile(outputs.calibration_path, e); !st) {
+Status writeCalibrationOutputs(const io::RunConfig& config, const io::CalibrationEstimates& e,
+                               const std::string& calibration_path, const std::string& calibrated_config_path) {
+  if (Status st = io::writeRunConfig(calibrated_config_path, io::calibratedConfig(config, e)); !st) return st;
+  if (Status st = io::writeCalibrationFile(calibration_path, e); !st) {
     std::error_code ignored;
-    std::filesystem::remove(outputs.calibrated_config_path, ignored);
+    std::filesystem::remove(calibrated_config_path, ignored);
     return st;
   }
   return Ok{};
+}
+
+Status writeCalibrationOutputs(const io::RunConfig& config, const smoother::CalibrationResult& c,
+                               const SmootherOutputs& outputs) {
+  if (!c.covariance_ok) {
+    return Error{"batch: the calibration's covariance (ceres::Covariance) failed: calibration.yaml not written"};
+  }
+  return writeCalibrationOutputs(config, batchCalibrationEstimates(c), outputs.calibration_path,
+                                 outputs.calibrated_config_path);
 }
 
 }  // namespace tandem::app

@@ -1,19 +1,31 @@
 #pragma once
-// The batch's calibration (calibrate:, issue 12) at the app boundary: the
-// summary line (what was estimated, how far it moved from the prior, the
-// observability note) and DIR/calibration.yaml + DIR/calibrated_config.yaml
-// (io/calibration_config.h), written both or neither.
+// The calibration (calibrate:, issue 12) at the app boundary, for the batch and
+// the filter alike: the summary line (what was estimated, how far it moved from
+// the prior, the observability note) and DIR/calibration.yaml +
+// DIR/calibrated_config.yaml (io/calibration_config.h), written both or neither.
 #include <string>
 
 #include "commands/smoother_estimators.h"
 #include "tandem/core/result.h"
+#include "tandem/ekf/ekf.h"
+#include "tandem/io/calibration_config.h"
 #include "tandem/io/config.h"
 #include "tandem/smoother/batch.h"
 
 namespace tandem::app {
 
+// The estimates in the config's terms: the batch's, and the filter's at its current time
+// (imu.time_offset_s = the configured offset + delta, gnss.lever_arm_m).
+io::CalibrationEstimates batchCalibrationEstimates(const smoother::CalibrationResult& c);
+io::CalibrationEstimates filterCalibrationEstimates(const ekf::Ekf& filter, double configured_time_offset_s);
+
+// "calibration (<estimator>): time offset ... s +- ... (moved ... from the prior ...); lever arm ...".
+std::string calibrationSummary(const io::CalibrationEstimates& e);
+// The batch's, with its passes and the covariance's cost.
 std::string calibrationSummary(const smoother::CalibrationResult& c, int passes);
 
+Status writeCalibrationOutputs(const io::RunConfig& config, const io::CalibrationEstimates& e,
+                               const std::string& calibration_path, const std::string& calibrated_config_path);
 Status writeCalibrationOutputs(const io::RunConfig& config, const smoother::CalibrationResult& c,
                                const SmootherOutputs& outputs);
 

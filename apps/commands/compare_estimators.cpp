@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "commands/calibration_outputs.h"
 #include "commands/compare_progress.h"
 #include "tandem/ekf/ekf.h"
 #include "tandem/geodesy/earth.h"
@@ -106,13 +107,15 @@ Result<std::vector<EstimatorOutput>> runFilterFamily(const EstimatorContext& c, 
   request.ekf = wants(names, "ekf");
   request.rts = wants(names, "rts");
   request.keep_covariance = c.keep_covariance;
+  request.config = &c.config;
   Progress progress(c.progress, label(c, request.rts ? "ekf+rts forward run" : "ekf"));
   request.progress = [&progress](double f) { progress.update(f); };
   auto run = runFilterInMemory(c.setup, c.inputs, request);
   if (!run) return run.error();
   FilterRunResult& r = run.value();
   std::vector<EstimatorOutput> v;
-  const std::string forward = filterSummaryText(r.summary, c.setup.options.nhc);
+  std::string forward = filterSummaryText(r.summary, c.setup.options.nhc);
+  if (r.calibration) forward += "; " + calibrationSummary(*r.calibration);
   if (r.ekf) {
     EstimatorOutput out;
     out.trajectory = std::move(*r.ekf);

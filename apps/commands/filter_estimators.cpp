@@ -5,13 +5,16 @@
 #include <ostream>
 #include <sstream>
 
+#include "commands/calibration_outputs.h"
 #include "commands/estimate_columns.h"
 #include "tandem/core/rotation.h"
 #include "tandem/core/units.h"
 #include "tandem/ekf/filter_run.h"
 #include "tandem/ekf/rts.h"
+#include "tandem/imu/imu_conversion.h"
 #include "tandem/imu/imu_model.h"
 #include "tandem/ins/alignment.h"
+#include "tandem/io/calibration_config.h"
 #include "tandem/io/estimator_config.h"
 #include "tandem/io/table_writer.h"
 #include "tandem/io/trajectory_io.h"
@@ -156,6 +159,14 @@ class CsvObserver : public ekf::FilterObserver {
   std::vector<double> row_;
 };
 
+// The forward run an RTS pass smooths when the filter estimated calibration states: a second one
+// on the calibrated config (recalibratedRun), recorded.
+struct RtsForward {
+  std::optional<RecalibratedRun> second;
+  std::optional<ekf::RtsRecorder> recorder;
+  ekf::FilterRunSummary summary;
+};
+
 // A numerically broken run is an error naming where it broke, never a NaN trajectory.
 Status runHealth(const ekf::FilterRunSummary& summary, const RunInputs& inputs) {
   if (!summary.failed) return Ok{};
@@ -223,7 +234,46 @@ Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& in
   options.static_detector.gyro_std = c.static_gyro_std;
   options.static_detector.accel_std = c.static_accel_std;
   options.static_detector.max_rate = c.static_max_rate;
+  setup.time_offset0 = config.imu.time_offset_s;
+  auto cal = io::loadCalibrateConfig(config);
+  if (!cal) return cal.error();
+  options.calibrate.time_offset = cal.value().time_offset;
+  options.calibrate.lever_arm = cal.value().lever_arm;
+  options.calibrate.time_offset_std = cal.value().time_offset_std;
+  options.calibrate.lever_arm_std = cal.value().lever_arm_std;
   return setup;
+}
+
+namespace {
+
+Status runRecalibrated(const io::RunConfig& config, const RunInputs& inputs, const io::CalibrationEstimates& estimates,
+                       RtsForward& rts) {
+  auto run = recalibratedRun(config, inputs, estimates);
+  if (!run) return run.error();
+  rts.second.emplace(std::move(run).value());
+  const FilterSetup& s = rts.second->setup;
+  ekf::Ekf forward(s.state, s.P, s.options);
+  rts.recorder.emplace(forward, s.options.noise, s.options.mode == ekf::EkfOptions::Mode::kFeedback,
+                       &rts.second->inputs.imu);
+  rts.summary = ekf::runFilter(rts.second->inputs.imu, rts.second->inputs.gnss, forward, *rts.recorder);
+  return runHealth(rts.summary, rts.second->inputs);
+}
+
+}  // namespace
+
+Result<RecalibratedRun> recalibratedRun(const io::RunConfig& config, const RunInputs& inputs,
+                                        const io::CalibrationEstimates& estimates) {
+  RecalibratedRun run;
+  run.config = io::calibratedConfig(config, estimates);
+  run.inputs = inputs;
+  // The readers shifted the IMU stamps by the configured offset; shift them on by the estimate's change.
+  const double shift = run.config.imu.time_offset_s - config.imu.time_offset_s;
+  if (shift != 0.0) imu::shiftTime(shift, run.inputs.imu);
+  auto setup = filterSetup(run.config, run.inputs);
+  if (!setup) return setup.error();
+  run.setup = std::move(setup).value();
+  run.setup.options.calibrate = ekf::CalibrationStateOptions{};
+  return run;
 }
 
 std::string filterSummaryText(const ekf::FilterRunSummary& summary, bool nhc) {
@@ -272,8 +322,11 @@ Status runFilterEstimators(const io::RunConfig& config, const RunInputs& inputs,
   const auto t0 = std::chrono::steady_clock::now();
   ekf::Ekf filter(start.state, start.P, options);
   CsvObserver csv(writer ? &*writer : nullptr, innovations ? &*innovations : nullptr);
+  // With calibration states the RTS pass smooths a second forward run with the filter's final estimates
+  // (the smoothed estimate of a constant; see docs/ekf.md#calibration-states).
+  const bool calibrating = options.calibrate.any();
   std::optional<ekf::RtsRecorder> recorder;
-  if (!outputs.rts_path.empty()) {
+  if (!outputs.rts_path.empty() && !calibrating) {
     recorder.emplace(filter, options.noise, options.mode == ekf::EkfOptions::Mode::kFeedback, &inputs.imu);
   }
   std::vector<ekf::FilterObserver*> observers = {&csv};
@@ -289,6 +342,24 @@ Status runFilterEstimators(const io::RunConfig& config, const RunInputs& inputs,
   }
   const double t_forward = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out << "ekf: " << filterSummaryText(summary, options.nhc) << " (" << t_forward << " s)\n";
+  RtsForward second;  // with calibration states: the RTS pass's own forward run
+  if (calibrating) {
+    const io::CalibrationEstimates estimates = filterCalibrationEstimates(filter, config.imu.time_offset_s);
+    out << calibrationSummary(estimates) << "\n";
+    if (!outputs.calibration_path.empty()) {
+      if (Status st = writeCalibrationOutputs(config, estimates, outputs.calibration_path,
+                                              outputs.calibrated_config_path);
+          !st) {
+        return st;
+      }
+    }
+    if (!outputs.rts_path.empty()) {
+      if (Status st = runRecalibrated(config, inputs, estimates, second); !st) return st;
+      out << "rts: a second forward run with the ekf's calibration: "
+          << filterSummaryText(second.summary, second.second->setup.options.nhc) << "\n";
+      recorder = std::move(second.recorder);
+    }
+  }
 
   if (recorder) {
     const auto t1 = std::chrono::steady_clock::now();
@@ -332,8 +403,9 @@ Result<FilterRunResult> runFilterInMemory(const FilterSetup& setup, const RunInp
   ekf::Ekf filter(setup.state, setup.P, options);
   MemoryObserver memory(request.ekf ? &forward : nullptr, request.keep_covariance, setup.state.nav.t,
                         inputs.imu.back().t, request.progress);
+  const bool calibrating = options.calibrate.any();
   std::optional<ekf::RtsRecorder> recorder;
-  if (request.rts) {
+  if (request.rts && !calibrating) {
     recorder.emplace(filter, options.noise, options.mode == ekf::EkfOptions::Mode::kFeedback, &inputs.imu);
   }
   std::vector<ekf::FilterObserver*> observers = {&memory};
@@ -341,6 +413,15 @@ Result<FilterRunResult> runFilterInMemory(const FilterSetup& setup, const RunInp
   ekf::ObserverFanout fan(observers);
   result.summary = ekf::runFilter(inputs.imu, inputs.gnss, filter, fan);
   if (Status st = runHealth(result.summary, inputs); !st) return st.error();
+  RtsForward second;
+  if (calibrating) {
+    result.calibration = filterCalibrationEstimates(filter, setup.time_offset0);
+    if (request.rts) {
+      if (request.config == nullptr) return Error{"rts with calibration states needs the run config"};
+      if (Status st = runRecalibrated(*request.config, inputs, *result.calibration, second); !st) return st.error();
+      recorder = std::move(second.recorder);
+    }
+  }
   result.forward_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   result.gnss_used = std::move(memory.gnss_used);
   if (request.ekf) result.ekf = std::move(forward);

@@ -13,6 +13,7 @@
 #include "tandem/ekf/ekf.h"
 #include "tandem/ekf/filter_run.h"
 #include "tandem/eval/estimate.h"
+#include "tandem/io/calibration_config.h"
 #include "tandem/io/config.h"
 
 namespace tandem::app {
@@ -24,6 +25,7 @@ struct FilterSetup {
   ekf::EkfOptions options;
   std::string how;  // how the initial state was obtained
   bool heading_converged = true;  // false: started with a wide heading std (the log never showed it)
+  double time_offset0 = 0.0;      // the config's imu.time_offset_s (the calibration states' origin) [s]
 };
 Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& inputs);
 // The start of the free-inertial `ins`: the filter's (aligned, sensors compensated) with a gnss section,
@@ -34,7 +36,20 @@ struct FilterOutputs {
   std::string ekf_path;  // "" = not wanted
   std::string rts_path;  // "" = not wanted
   std::string innovations_path;  // per-GNSS-epoch NIS table ("" = not wanted)
+  // The filter's calibration (calibrate:, when the batch does not run): "" = not written.
+  std::string calibration_path;
+  std::string calibrated_config_path;
 };
+
+// A run on the calibrated config (the IMU log shifted by the estimated offset's change, the
+// estimated lever arm), without calibration states: the RTS pass of a calibrating filter.
+struct RecalibratedRun {
+  io::RunConfig config;
+  RunInputs inputs;
+  FilterSetup setup;
+};
+Result<RecalibratedRun> recalibratedRun(const io::RunConfig& config, const RunInputs& inputs,
+                                        const io::CalibrationEstimates& estimates);
 
 Status runFilterEstimators(const io::RunConfig& config, const RunInputs& inputs, const FilterOutputs& outputs,
                            std::ostream& out);
@@ -44,6 +59,9 @@ struct FilterRunRequest {
   bool rts = false;
   bool keep_covariance = true;           // navigation covariance and sensor errors at every epoch
   std::function<void(double)> progress;  // fraction of the forward run done (may be empty)
+  // The run config: needed by rts when the filter estimates calibration states (its pass smooths a
+  // second forward run on the calibrated config, recalibratedRun).
+  const io::RunConfig* config = nullptr;
 };
 
 struct FilterRunResult {
@@ -54,6 +72,7 @@ struct FilterRunResult {
   double backward_s = 0.0;           // of the RTS pass [s]
   std::size_t rts_failed_steps = 0;  // updates with a non-positive-definite prior (RtsRecorder::smooth)
   std::vector<Timestamp> gnss_used;  // every GNSS epoch the filter processed (accepted or not)
+  std::optional<io::CalibrationEstimates> calibration;  // the filter's, with calibration states
 };
 
 // One forward run (and the RTS pass on it when asked), in memory.

@@ -159,6 +159,16 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
       *target = path.value();
     }
   }
+  // Without the batch, the filter's calibration (ekf, or the ekf run under rts) is the one written.
+  if (calibrate_config.value().any() && smoother_outputs.batch_path.empty() &&
+      (!filter_outputs.ekf_path.empty() || !filter_outputs.rts_path.empty())) {
+    for (const auto& [file, target] : {std::pair<std::string, std::string*>{"calibration.yaml", &filter_outputs.calibration_path},
+                                       {"calibrated_config.yaml", &filter_outputs.calibrated_config_path}}) {
+      auto path = path_of(file);
+      if (!path) return fail(1, path.error().message);
+      *target = path.value();
+    }
+  }
   if (options.nav) {
     for (const std::string& csv : trajectories) {
       const std::filesystem::path p(csv);
@@ -168,8 +178,9 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     }
   }
 
-  if (calibrate_config.value().any() && smoother_outputs.batch_path.empty()) {
-    out << "note: calibrate: is estimated by -e batch only; the other estimators use the configured values\n";
+  if (calibrate_config.value().any()) {
+    out << "note: calibrate: is estimated by ekf (rts smooths a second run with the ekf's estimates) and batch; "
+           "window, window_rt and ins use the configured values\n";
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto inputs = loadInputs(config.value());  // NOLINT: modified by applyOutages below
@@ -189,7 +200,8 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     // One forward run serves both: the RTS pass smooths the filter's own run.
     Status status = runFilterEstimators(config.value(), inputs.value(), filter_outputs, out);
     if (!status) return fail(1, "ekf: " + status.error().message);
-    for (const std::string& p : {filter_outputs.ekf_path, filter_outputs.rts_path}) {
+    for (const std::string& p : {filter_outputs.ekf_path, filter_outputs.rts_path, filter_outputs.calibration_path,
+                                 filter_outputs.calibrated_config_path}) {
       if (!p.empty()) out << "wrote " << p << "\n";
     }
   }

@@ -44,7 +44,10 @@ FilterRunSummary runFilter(const imu::ImuLog& log, const std::vector<GnssEpoch>&
     summary.stats = ekf.stats();
     return summary;
   };
-  if (next != gnss.end() && next->t == t0 && !update(*next++)) return finish();
+  // Where each epoch is processed: its stamp, less the estimated time offset when the filter estimates
+  // one (Ekf::gnssEventTime; re-read after every update as the estimate moves).
+  const auto at = [&](const GnssEpoch& e) { return ekf.gnssEventTime(e); };
+  if (next != gnss.end() && at(*next) == t0 && !update(*next++)) return finish();
   const std::int64_t nhc_period_ns =
       ekf.options().nhc ? std::llround(1e9 / ekf.options().nhc_rate_hz) : 0;
   Timestamp next_nhc = t0.plusNanoseconds(nhc_period_ns);
@@ -57,10 +60,11 @@ FilterRunSummary runFilter(const imu::ImuLog& log, const std::vector<GnssEpoch>&
     imu::ImuSample rest = sample;
     if (rest.t.plusSeconds(-rest.dt) < ekf.time()) rest = imu::splitSample(sample, ekf.time()).second;
     bool consumed = false;
-    while (next != gnss.end() && next->t <= rest.t) {
-      if (next->t < rest.t) {
-        if (next->t > ekf.time()) {
-          const auto parts = imu::splitSample(rest, next->t);
+    while (next != gnss.end() && at(*next) <= rest.t) {
+      const Timestamp t_event = at(*next);
+      if (t_event < rest.t) {
+        if (t_event > ekf.time()) {
+          const auto parts = imu::splitSample(rest, t_event);
           if (!step(parts.first)) return finish();
           rest = parts.second;
         }

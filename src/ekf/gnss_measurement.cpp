@@ -3,14 +3,48 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tandem/core/antenna_model.h"
 #include "tandem/core/rotation.h"
 #include "tandem/geodesy/earth.h"
 
 namespace tandem::ekf {
 
+namespace {
+
+// The calibration terms of gnssMeasurement (its header comment): the shifted antenna when the
+// model's nominal delta is not zero, and the Hc columns.
+void addCalibration(const NavState& nav, const Eigen::Vector3d& w_ib_b, const Eigen::Vector3d& p_b_a_b,
+                    const GnssEpoch& epoch, bool with_velocity, const GnssCalibrationTerms& cal, Measurement& m) {
+  const CalibrationLayout& layout = cal.layout;
+  const Eigen::Matrix3d C = nav.q_n_b.toRotationMatrix();
+  const antenna::PositionOffsetJacobians J =
+      antenna::positionOffsetJacobians(C, nav.v_eb_n, w_ib_b, p_b_a_b, cal.delta);
+  if (cal.delta != 0.0) {
+    const Eigen::Vector3d o = antenna::positionOffsetN(C, nav.v_eb_n, w_ib_b, p_b_a_b, cal.delta);
+    m.z.head<3>() = geodesy::nedFromLlhDelta(geodesy::llhPlusNed(nav.p_llh, o), epoch.p_llh);
+    m.H.block<3, 3>(0, kVel) = J.J_v;
+    m.H.block<3, 3>(0, kAtt) = J.J_phi;
+    if (with_velocity) m.z.tail<3>() += cal.delta * cal.a_n;
+  }
+  m.Hc.setZero(m.z.size(), layout.dim);
+  if (layout.time_offset >= 0) {
+    m.Hc.block<3, 1>(0, layout.time_offset) = J.J_delta;
+    if (with_velocity) m.Hc.block<3, 1>(3, layout.time_offset) = -cal.a_n;
+  }
+  if (layout.lever_arm >= 0) {
+    m.Hc.block<3, 3>(0, layout.lever_arm) = J.J_l;
+    if (with_velocity) {
+      m.Hc.block<3, 3>(3, layout.lever_arm) =
+          antenna::antennaVelocityJacobianLever(C, w_ib_b, geodesy::earthRateNed(nav.p_llh.x()));
+    }
+  }
+}
+
+}  // namespace
+
 Measurement gnssMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b,
                             const Eigen::Vector3d& p_b_a_b, const GnssEpoch& epoch, bool use_velocity,
-                            double std_scale, const Eigen::Vector3d& w_var) {
+                            double std_scale, const Eigen::Vector3d& w_var, const GnssCalibrationTerms* cal) {
   const bool with_velocity = use_velocity && epoch.has_velocity;
   const int dim = with_velocity ? 6 : 3;
   Measurement m;
@@ -38,6 +72,7 @@ Measurement gnssMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b,
     m.R.bottomRightCorner<3, 3>() = Eigen::Matrix3d((std_scale * epoch.vel_std_n).cwiseAbs2().asDiagonal()) +
                                     CL * w_var.asDiagonal() * CL.transpose();
   }
+  if (cal != nullptr) addCalibration(nav, w_ib_b, p_b_a_b, epoch, with_velocity, *cal, m);
   return m;
 }
 

@@ -245,9 +245,14 @@ void ChainGraph::createCalibratedGnssFactors(ChainNode& n, const NodeSpec& spec,
   const ekf::FilterState s = n.state();
   const Eigen::Vector3d f_b = spec.f_raw_b - s.sensors.accel_bias;
   const Eigen::Vector3d& p = s.nav.p_llh;
-  const Eigen::Vector3d a_n = antenna::accelerationN(
-      s.nav.q_n_b.toRotationMatrix(), f_b, geodesy::normalGravityNed(p.x(), p.z()),
-      geodesy::earthRateNed(p.x()), geodesy::transportRateNed(p, s.nav.v_eb_n), s.nav.v_eb_n);
+  // The first node has no IMU data before it: its acceleration is unknown and its velocity gives no
+  // information on the time offset (a_n = 0, as the filter's), rather than the -g of a zero force.
+  const Eigen::Vector3d a_n =
+      spec.rate_window_s > 0.0
+          ? antenna::accelerationN(s.nav.q_n_b.toRotationMatrix(), f_b, geodesy::normalGravityNed(p.x(), p.z()),
+                                   geodesy::earthRateNed(p.x()), geodesy::transportRateNed(p, s.nav.v_eb_n),
+                                   s.nav.v_eb_n)
+          : Eigen::Vector3d::Zero();
   n.gnss_velocity.cost = std::make_unique<factors::GnssVelocityCalibFactor>(
       e.v_n, vel_std, spec.w_raw_b, w_var, options_.p_b_a_b, s.nav.q_n_b, a_n, tau0);
 }

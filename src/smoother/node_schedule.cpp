@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <deque>
 
+#include "tandem/core/antenna_model.h"
 #include "tandem/core/assert.h"
 #include "tandem/imu/imu_conversion.h"
 
@@ -76,7 +77,7 @@ double qualityStdScale(int quality, const SmootherOptions& options) {
 }
 
 // The raw specific force at a node is averaged over this long before it [s].
-constexpr double kForceWindowS = 0.1;
+constexpr double kForceWindowS = antenna::kAccelerationWindowS;
 
 NodeSchedule buildSchedule(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss, Timestamp t0,
                            const SmootherOptions& options) {

@@ -13,6 +13,17 @@ namespace {
 
 using units::degToRad;
 
+// A GNSS epoch a few metres and m/s away from the state (position and velocity).
+GnssEpoch epochNear(const NavState& nav) {
+  GnssEpoch epoch;
+  epoch.p_llh = geodesy::llhPlusNed(nav.p_llh, Eigen::Vector3d(3.0, -2.0, 1.0));
+  epoch.pos_std_n = Eigen::Vector3d(0.1, 0.1, 0.2);
+  epoch.has_velocity = true;
+  epoch.v_n = Eigen::Vector3d(8.0, 5.5, 0.0);
+  epoch.vel_std_n = Eigen::Vector3d(0.05, 0.05, 0.1);
+  return epoch;
+}
+
 TEST(GnssMeasurement, JacobiansMatchNumericalDifferences) {
   FilterState s;
   s.nav.p_llh = Eigen::Vector3d(degToRad(51.1), degToRad(-114.4), 1100.0);
@@ -20,12 +31,7 @@ TEST(GnssMeasurement, JacobiansMatchNumericalDifferences) {
   s.nav.q_n_b = quatFromEuler(Eigen::Vector3d(degToRad(-0.3), degToRad(2.5), degToRad(30.9)));
   const Eigen::Vector3d lever(1.72, 0.30, -1.49);  // the seed paper's lever arm
   const Eigen::Vector3d w_raw(0.05, -0.1, 0.4);     // measured body rate [rad/s]
-  GnssEpoch epoch;
-  epoch.p_llh = geodesy::llhPlusNed(s.nav.p_llh, Eigen::Vector3d(3.0, -2.0, 1.0));
-  epoch.pos_std_n = Eigen::Vector3d(0.1, 0.1, 0.2);
-  epoch.has_velocity = true;
-  epoch.v_n = Eigen::Vector3d(8.0, 5.5, 0.0);
-  epoch.vel_std_n = Eigen::Vector3d(0.05, 0.05, 0.1);
+  const GnssEpoch epoch = epochNear(s.nav);
 
   // The measurement is a function of the true state: z(x) = meas - h(x), and
   // with w_true = (w_raw - b) / (1 + s) the sensor errors enter through the rate.
@@ -47,6 +53,60 @@ TEST(GnssMeasurement, JacobiansMatchNumericalDifferences) {
   }
   EXPECT_NEAR(m.R(0, 0), 0.01, 1e-15);
   EXPECT_NEAR(m.R(5, 5), 0.01, 1e-15);
+}
+
+// The calibration columns (time offset, lever arm) and, with a non-zero shift of the model, the
+// navigation columns against numerical differences of z in the calibration values and the state.
+TEST(GnssMeasurement, CalibrationColumnsMatchNumericalDifferences) {
+  FilterState s;
+  s.nav.p_llh = Eigen::Vector3d(degToRad(51.1), degToRad(-114.4), 1100.0);
+  s.nav.v_eb_n = Eigen::Vector3d(8.5, 5.1, -0.4);
+  s.nav.q_n_b = quatFromEuler(Eigen::Vector3d(degToRad(-0.3), degToRad(2.5), degToRad(30.9)));
+  const Eigen::Vector3d lever(1.72, 0.30, -1.49), w(0.05, -0.1, 0.4);
+  const GnssEpoch epoch = epochNear(s.nav);
+  CalibrationStateOptions options;
+  options.time_offset = true;
+  options.lever_arm = true;
+  GnssCalibrationTerms cal;
+  cal.layout = calibrationLayout(options);
+  ASSERT_EQ(cal.layout.dim, 4);
+  cal.a_n = Eigen::Vector3d(1.5, -0.8, 0.1);
+  for (const double delta : {0.0, 0.12}) {
+    cal.delta = delta;
+    const auto z = [&](const NavState& nav, double d, const Eigen::Vector3d& l) {
+      GnssCalibrationTerms c = cal;
+      c.delta = d;
+      return gnssMeasurement(nav, w, l, epoch, true, 1.0, Eigen::Vector3d::Zero(), &c).z;
+    };
+    const Measurement m = gnssMeasurement(s.nav, w, lever, epoch, true, 1.0, Eigen::Vector3d::Zero(), &cal);
+    ASSERT_EQ(m.Hc.rows(), 6);
+    ASSERT_EQ(m.Hc.cols(), 4);
+    // Steps large enough that lat/lon round-off (1e-16 rad ~ 1 nm) stays below 1e-6 relative; z is linear in both.
+    const double eps = 1e-3;
+    const MeasVector numeric_delta = -(z(s.nav, delta + eps, lever) - z(s.nav, delta - eps, lever)) / (2 * eps);
+    EXPECT_LT((numeric_delta - m.Hc.col(0)).norm(), 1e-6 * (1.0 + numeric_delta.norm())) << "delta " << delta;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d dl = Eigen::Vector3d::Unit(k) * eps;
+      const MeasVector numeric = -(z(s.nav, delta, lever + dl) - z(s.nav, delta, lever - dl)) / (2 * eps);
+      EXPECT_LT((numeric - m.Hc.col(1 + k)).norm(), 1e-6 * (1.0 + numeric.norm())) << "lever " << k;
+    }
+    for (int i = 0; i < kNavDim; ++i) {
+      StateVector dx = StateVector::Zero();
+      const double step = 1e-3;
+      dx[i] = step;
+      const MeasVector numeric =
+          -(z(applyCorrection(s, dx).nav, delta, lever) - z(applyCorrection(s, -dx).nav, delta, lever)) / (2 * step);
+      EXPECT_LT((numeric - m.H.col(i)).norm(), 1e-6 * (1.0 + numeric.norm())) << "column " << i << " delta " << delta;
+    }
+  }
+  // No shift: the plain measurement, bit for bit, with the calibration columns beside it.
+  cal.delta = 0.0;
+  const Measurement plain = gnssMeasurement(s.nav, w, lever, epoch, true, 1.0);
+  const Measurement with = gnssMeasurement(s.nav, w, lever, epoch, true, 1.0, Eigen::Vector3d::Zero(), &cal);
+  EXPECT_EQ(plain.z, with.z);
+  EXPECT_EQ(plain.H, with.H);
+  EXPECT_EQ(plain.R, with.R);
+  EXPECT_EQ(plain.Hc.size(), 0);
 }
 
 TEST(GnssMeasurement, PositionOnlyWithoutVelocity) {

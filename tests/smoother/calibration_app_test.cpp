@@ -1,4 +1,4 @@
-// `tandem run -e batch` with `calibrate:` end to end on a `tandem sim` case
+// `tandem run -e batch` (and `-e ekf,rts`: the filter's calibration states) with `calibrate:` end to end on a `tandem sim` case
 // (drive_mems.yaml: true time offset 0, lever arm [1.72, 0.30, -1.49] m) whose
 // config is made wrong (imu.time_offset_s -0.1 s, lever arm off by ~1 m):
 // calibration.yaml recovers the truth inside 3 sigma, calibrated_config.yaml
@@ -21,7 +21,10 @@ namespace {
 
 using testing::readCalibration;
 
-TEST(CalibrationApp, RecoversTheSimulatedValuesAndTheCalibratedConfigStays) {
+class CalibrationApp : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CalibrationApp, RecoversTheSimulatedValuesAndTheCalibratedConfigStays) {
+  const std::string estimator = GetParam();
   io::testing::TempDir dir;
   SimOptions sim;
   sim.scenario_path = std::string(TANDEM_SOURCE_DIR) + "/data/scenarios/drive_mems.yaml";
@@ -40,12 +43,18 @@ TEST(CalibrationApp, RecoversTheSimulatedValuesAndTheCalibratedConfigStays) {
 
   RunOptions run;
   run.config_path = dir.file("wrong.yaml");
-  run.estimators = {"batch"};
+  run.estimators = {estimator};
+  if (estimator == "ekf") run.estimators.push_back("rts");  // rts smooths a second run with the ekf's estimates
   run.out_dir = dir.file("first");
   std::ostringstream out, err;
   ASSERT_EQ(runCommand(run, out, err), 0) << err.str();
   std::printf("%s", out.str().c_str());
-  EXPECT_NE(out.str().find("calibration (batch): time offset"), std::string::npos);
+  EXPECT_NE(out.str().find("calibration (" + estimator + "): time offset"), std::string::npos);
+  EXPECT_EQ(YAML::LoadFile(dir.file("first/calibration.yaml"))["estimator"].as<std::string>(), estimator);
+  if (estimator == "ekf") {
+    EXPECT_NE(out.str().find("rts: a second forward run with the ekf's calibration"), std::string::npos);
+    EXPECT_TRUE(std::ifstream(dir.file("first/rts.csv")).good());
+  }
   EXPECT_NE(out.str().find("moved"), std::string::npos);
   const testing::CalibrationEstimate first = readCalibration(dir.file("first/calibration.yaml"));
   const Eigen::Vector3d lever_true(1.72, 0.30, -1.49);
@@ -65,6 +74,9 @@ TEST(CalibrationApp, RecoversTheSimulatedValuesAndTheCalibratedConfigStays) {
     EXPECT_LE(std::abs(second.lever[k] - first.lever[k]), first.lever_std[k]) << "axis " << k;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Estimators, CalibrationApp, ::testing::Values("batch", "ekf"),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 }  // namespace
 }  // namespace tandem::app

@@ -56,6 +56,45 @@ TEST_P(BatchCalibration, SecondRunFromTheEstimatesStaysWithinSigma) {
   }
 }
 
+// The filter's calibration states on the same drives: its estimate at the end inside its 3 sigma,
+// the augmented NEES there not absurd, and the filter and the batch agreeing within their sigma.
+class FilterCalibration : public ::testing::TestWithParam<imu::ImuGrade> {};
+
+TEST_P(FilterCalibration, AgreesWithTheBatchWithinTheirSigma) {
+  int inside = 0, agree = 0, total = 0;
+  for (std::uint64_t seed = 2; seed <= 3; ++seed) {  // 20 seeds: calibration_slow_test.cpp
+    const CalibrationCase c = calibrationCase(GetParam(), seed);
+    const sim::SimOutput sim = calibrationDrive(c);
+    const Eigen::Vector3d lever0 = drive600(c.grade, c.seed).gnss.p_b_a_b + c.lever_error_m;
+    const FilterCalibrationOutcome f = runFilterCalibration(sim, c, 0.0, lever0);
+    const CalibrationOutcome b = runCalibration(sim, c, 0.0, lever0);
+    ASSERT_TRUE(f.ok && b.ok) << "seed " << seed;
+    printOutcome(c, f);
+    printOutcome(c, b);
+    std::printf("  ekf - batch [%+.2e %+.2e %+.2e m, %+.2e s], NEES at the end %.1f (nav %.1f, calibration %.1f)\n",
+                f.estimate[0] - b.estimate[0], f.estimate[1] - b.estimate[1], f.estimate[2] - b.estimate[2],
+                f.estimate[3] - b.estimate[3], f.nees, f.nees_nav, f.nees_cal);
+    for (int k = 0; k < 13; ++k) std::printf(" %+.1f", f.error13[k] / f.sigma13[k]);
+    std::printf("\n");
+    for (int k = 0; k < 4; ++k) {
+      inside += std::abs(f.error[k]) <= 3.0 * f.sigma[k] ? 1 : 0;
+      agree += std::abs(f.estimate[k] - b.estimate[k]) <= std::max(f.sigma[k], b.sigma[k]) ? 1 : 0;
+      ++total;
+    }
+    EXPECT_LT(f.nees, 40.0) << "seed " << seed;  // chi-square(13) 99.9 %: 34.5
+  }
+  std::printf("filter inside 3 sigma: %d of %d; filter and batch within the larger sigma: %d of %d\n", inside, total,
+              agree, total);
+  EXPECT_GE(inside, 0.9 * total);
+  EXPECT_GE(agree, 0.9 * total);
+}
+
+INSTANTIATE_TEST_SUITE_P(Grades, FilterCalibration,
+                         ::testing::Values(imu::ImuGrade::kAutomotive, imu::ImuGrade::kConsumer),
+                         [](const ::testing::TestParamInfo<imu::ImuGrade>& info) {
+                           return info.param == imu::ImuGrade::kAutomotive ? "Automotive" : "Consumer";
+                         });
+
 INSTANTIATE_TEST_SUITE_P(Grades, BatchCalibration,
                          ::testing::Values(imu::ImuGrade::kAutomotive, imu::ImuGrade::kConsumer),
                          [](const ::testing::TestParamInfo<imu::ImuGrade>& info) {

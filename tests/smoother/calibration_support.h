@@ -3,6 +3,7 @@
 // stamps run late by a known time offset d (each epoch stamped t + d: the
 // estimated imu.time_offset_s is then d, core/antenna_model.h) and whose
 // configured lever arm is off by up to 2 m. No GoogleTest here.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -54,12 +55,15 @@ inline sim::SimOutput calibrationDrive(const CalibrationCase& c) {
 // One batch with calibrate on, from (time offset tau0, lever arm lever0). A config's
 // imu.time_offset_s shifts the IMU stamps by tau0; here the GNSS epochs move by -tau0
 // instead (the same IMU time axis, and the start stays at a sample boundary).
+// `estimate` false: the same run with the calibration held at (tau0, lever0) (e.g. the true values);
+// `trajectory`: the IMU-rate estimate (for the bridging).
 inline CalibrationOutcome runCalibration(const sim::SimOutput& sim, const CalibrationCase& c,
-                                         double tau0, const Eigen::Vector3d& lever0) {
+                                         double tau0, const Eigen::Vector3d& lever0, bool estimate = true,
+                                         std::vector<NavState>* trajectory = nullptr) {
   smoother::SmootherOptions o = smootherOptionsFor(c.grade, true);
   o.p_b_a_b = lever0;
-  o.calibrate.time_offset = true;
-  o.calibrate.lever_arm = true;
+  o.calibrate.time_offset = estimate;
+  o.calibrate.lever_arm = estimate;
   o.calibrate.time_offset0 = tau0;
   o.calibrate.time_offset_prior = tau0;
   std::vector<GnssEpoch> gnss = sim.gnss;
@@ -70,6 +74,15 @@ inline CalibrationOutcome runCalibration(const sim::SimOutput& sim, const Calibr
       smoother::runBatch(sim.imu_measured, gnss, driveStart(sim), initialCovariance(o.noise), o);
   CalibrationOutcome out;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (trajectory != nullptr) {
+    smoother::emitBatchOutput(r, [trajectory](const ekf::FilterState& s, const ekf::StateMatrix&) {
+      trajectory->push_back(s.nav);
+    });
+  }
+  if (!estimate) {
+    out.ok = r.stats.failure.empty();
+    return out;
+  }
   if (!r.stats.failure.empty() || !r.calibration || !r.calibration->covariance_ok) return out;
   const smoother::CalibrationResult& cal = *r.calibration;
   const Eigen::Vector3d lever_true = drive600(c.grade, c.seed).gnss.p_b_a_b;
@@ -79,6 +92,92 @@ inline CalibrationOutcome runCalibration(const sim::SimOutput& sim, const Calibr
   out.sigma << cal.leverArmStd(), cal.timeOffsetStd();
   out.passes = r.stats.calibration_passes;
   return out;
+}
+
+// The filter with the calibration states (ekf/calibration_states.h) on the same case and
+// prior as runCalibration: its estimate at the end of the drive (the smoothed estimate of
+// a constant), and the NEES there of [position, velocity, attitude, lever arm, time offset]
+// against the truth (13 dof) from the augmented covariance.
+struct FilterCalibrationOutcome : CalibrationOutcome {
+  double nees = 0.0;      // 13 dof
+  double nees_nav = 0.0;  // position, velocity, attitude (9)
+  double nees_cal = 0.0;  // lever arm, time offset (4)
+  Eigen::Matrix<double, 13, 1> error13 = Eigen::Matrix<double, 13, 1>::Zero();
+  Eigen::Matrix<double, 13, 1> sigma13 = Eigen::Matrix<double, 13, 1>::Zero();
+};
+
+inline FilterCalibrationOutcome runFilterCalibration(const sim::SimOutput& sim, const CalibrationCase& c,
+                                                     double tau0, const Eigen::Vector3d& lever0, bool estimate = true,
+                                                     std::vector<NavState>* trajectory = nullptr) {
+  smoother::SmootherOptions so = smootherOptionsFor(c.grade, true);
+  so.p_b_a_b = lever0;
+  ekf::EkfOptions o = filterOptionsFor(so);
+  o.calibrate.time_offset = estimate;
+  o.calibrate.lever_arm = estimate;
+  o.calibrate.time_offset_std = so.calibrate.time_offset_std;
+  o.calibrate.lever_arm_std = so.calibrate.lever_arm_std;
+  std::vector<GnssEpoch> gnss = sim.gnss;
+  const std::int64_t tau0_ns = std::llround(tau0 * 1e9);
+  for (GnssEpoch& e : gnss) e.t = e.t.plusNanoseconds(-tau0_ns);
+  const auto t0 = std::chrono::steady_clock::now();
+  ekf::Ekf filter(driveStart(sim), initialCovariance(o.noise), o);
+  struct Collect : ekf::FilterObserver {
+    std::vector<NavState>* out = nullptr;
+    void onOutput(const ekf::Ekf& e) override {
+      if (out != nullptr) out->push_back(e.estimate().nav);
+    }
+  } collect;
+  collect.out = trajectory;
+  const ekf::FilterRunSummary summary = ekf::runFilter(sim.imu_measured, gnss, filter, collect);
+  FilterCalibrationOutcome out;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (summary.failed) return out;
+  if (!estimate) {
+    out.ok = true;
+    return out;
+  }
+  const ekf::CalibrationValues cal = filter.calibration();
+  const ekf::CalibrationLayout& layout = filter.calibrationLayout();
+  const ekf::CalMatrix& P_cc = filter.calibrationCovariance();
+  const Eigen::Vector3d lever_true = drive600(c.grade, c.seed).gnss.p_b_a_b;
+  out.ok = true;
+  out.estimate << cal.p_b_a_b, tau0 + cal.delta;
+  out.error << cal.p_b_a_b - lever_true, tau0 + cal.delta - c.time_offset_s;
+  out.sigma << P_cc.diagonal().segment<3>(layout.lever_arm).cwiseSqrt(), std::sqrt(P_cc(layout.time_offset, layout.time_offset));
+  // NEES at the end: the truth at the filter's last epoch.
+  const auto truth = std::find_if(sim.truth.begin(), sim.truth.end(),
+                                  [&](const NavState& n) { return n.t == filter.time(); });
+  if (truth == sim.truth.end()) return out;
+  ekf::FilterState true_state = filter.estimate();
+  true_state.nav = *truth;
+  Eigen::Matrix<double, 13, 1> e;
+  // truth - estimate in both parts (true = estimate (+) dx; out.error is estimate - truth).
+  e << ekf::stateDifference(true_state, filter.estimate()).head<ekf::kNavDim>(), -out.error;
+  Eigen::Matrix<double, 13, 13> P;
+  const Eigen::Matrix<double, ekf::kNavDim, 4> cross_nav =
+      filter.calibrationCrossCovariance().topRows<ekf::kNavDim>();
+  // Reorder the calibration block to [lever, time offset] as `error`.
+  Eigen::Matrix<double, 4, 4> S = Eigen::Matrix<double, 4, 4>::Zero();
+  const int order[4] = {layout.lever_arm, layout.lever_arm + 1, layout.lever_arm + 2, layout.time_offset};
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) S(i, j) = P_cc(order[i], order[j]);
+  }
+  Eigen::Matrix<double, ekf::kNavDim, 4> X;
+  for (int j = 0; j < 4; ++j) X.col(j) = cross_nav.col(order[j]);
+  P << filter.covariance().topLeftCorner<ekf::kNavDim, ekf::kNavDim>(), X, X.transpose(), S;
+  out.nees = e.dot(P.ldlt().solve(e));
+  out.nees_nav = e.head<9>().dot(P.topLeftCorner<9, 9>().ldlt().solve(e.head<9>()));
+  out.nees_cal = e.tail<4>().dot(S.ldlt().solve(e.tail<4>()));
+  out.error13 = e;
+  out.sigma13 = P.diagonal().cwiseSqrt();
+  return out;
+}
+
+// The bridging score of the calibration drives: RMS over drive600's two 60 s outages of each
+// outage's largest horizontal error [m].
+inline double outageBridging(const std::vector<NavState>& est, const sim::SimOutput& sim) {
+  const double a = maxHorizontalIn(est, sim, 200.0, 260.0), b = maxHorizontalIn(est, sim, 420.0, 480.0);
+  return std::sqrt(0.5 * (a * a + b * b));
 }
 
 inline CalibrationOutcome runCalibration(const CalibrationCase& c) {

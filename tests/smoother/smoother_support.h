@@ -43,9 +43,8 @@ inline auto collectInto(Trajectory& t) {
 }
 
 // The filter (feedback) and its RTS pass, outputs at every IMU epoch; returns the filter's summary.
-inline ekf::FilterRunSummary runFilterAndRts(const sim::SimOutput& sim, const smoother::SmootherOptions& so,
-                            Trajectory* ekf_out, Trajectory* rts_out,
-                            const std::optional<ekf::FilterState>& start = std::nullopt) {
+// The filter's options for the smoother's measurement model (the same keys in a run config).
+inline ekf::EkfOptions filterOptionsFor(const smoother::SmootherOptions& so) {
   ekf::EkfOptions o;
   o.noise = so.noise;
   o.p_b_a_b = so.p_b_a_b;
@@ -61,6 +60,13 @@ inline ekf::FilterRunSummary runFilterAndRts(const sim::SimOutput& sim, const sm
   o.zaru_std = so.zaru_std;
   o.static_detector = so.static_detector;
   if (so.zupt_gate_probability > 0.0 && so.zupt_gate_probability < 1.0) o.gate_probability = so.zupt_gate_probability;
+  return o;
+}
+
+inline ekf::FilterRunSummary runFilterAndRts(const sim::SimOutput& sim, const smoother::SmootherOptions& so,
+                            Trajectory* ekf_out, Trajectory* rts_out,
+                            const std::optional<ekf::FilterState>& start = std::nullopt) {
+  const ekf::EkfOptions o = filterOptionsFor(so);
   ekf::Ekf filter(start ? *start : driveStart(sim), initialCovariance(so.noise), o);
   ekf::RtsRecorder recorder(filter, o.noise, true);
   struct Collect : ekf::FilterObserver {

@@ -36,6 +36,10 @@
 
 namespace tandem::antenna {
 
+// The specific force in a_n is averaged over this long before the epoch (vibration), by the
+// batch's node schedule and the filter alike [s].
+inline constexpr double kAccelerationWindowS = 0.1;
+
 // The NED displacement from the IMU position at t to the antenna position at
 // t - delta:  o = C (l - delta (w x l)) - delta v.
 inline Eigen::Vector3d positionOffsetN(const Eigen::Matrix3d& C, const Eigen::Vector3d& v_n,

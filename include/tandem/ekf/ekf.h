@@ -14,6 +14,7 @@
 #include <cstddef>
 
 #include "tandem/core/gnss_epoch.h"
+#include "tandem/ekf/calibration_states.h"
 #include "tandem/ekf/error_state.h"
 #include "tandem/ekf/gnss_measurement.h"
 #include "tandem/ekf/process_model.h"
@@ -56,6 +57,8 @@ struct EkfOptions {
   double zupt_std = 0.02;    // [m/s]
   double zaru_std = 0.0;     // [rad/s]; 0 = ARW / sqrt(window) from the noise model
   ins::StaticDetectorOptions static_detector;
+  // Calibration states (time offset, lever arm; calibration_states.h): off by default.
+  CalibrationStateOptions calibrate;
 };
 
 struct UpdateResult {
@@ -109,6 +112,15 @@ class Ekf {
   const ins::Strapdown& mechanization() const { return mech_; }
   const SensorErrors& priorSensors() const { return prior_sensors_; }
   const EkfStats& stats() const { return stats_; }
+  // The calibration states (options.calibrate): the estimate (nominal (+) dc), their
+  // covariance and their cross-covariance with the 21 states; layout().dim == 0 without.
+  const CalibrationLayout& calibrationLayout() const { return layout_; }
+  CalibrationValues calibration() const { return applyCalibrationCorrection(cal_, layout_, dc_); }
+  const CalMatrix& calibrationCovariance() const { return P_cc_; }
+  const CrossCovariance& calibrationCrossCovariance() const { return P_xc_; }
+  // Where runFilter processes a GNSS epoch: at its stamp less the estimated time offset
+  // (calibration_states.h); its stamp when the offset is not estimated.
+  Timestamp gnssEventTime(const GnssEpoch& epoch) const;
   // Numerical health: the nominal state, the error estimate and the covariance
   // diagonal are all finite (checked by runFilter after every step and update).
   bool finite() const;
@@ -120,7 +132,16 @@ class Ekf {
  private:
   double stdScale(int quality) const;
   UpdateResult applyMeasurement(const Measurement& m, bool gnss_gate);
+  // The update with the calibration states (P, P_xc, P_cc as one covariance).
+  UpdateResult applyAugmented(const Measurement& m, bool gnss_gate);
+  // NIS checks and the gate; false when the update must not be applied.
+  bool admit(UpdateResult& result, bool gnss_gate);
+  // Feedback of the accumulated correction into the nominal state (feedback mode).
+  void feedBack();
   void keepCovarianceHealthy();
+  // The IMU's acceleration over the Earth (NED) from the specific force averaged over
+  // antenna::kAccelerationWindowS (the time-offset Jacobian of the GNSS velocity).
+  Eigen::Vector3d accelerationN() const;
 
   EkfOptions options_;
   ins::Strapdown mech_;
@@ -135,6 +156,7 @@ class Ekf {
   static constexpr int kRateRing = 64;
   std::array<Eigen::Vector3d, kRateRing> recent_dtheta_{};
   std::array<double, kRateRing> recent_dt_{};
+  std::array<Eigen::Vector3d, kRateRing> recent_dv_{};
   int recent_count_ = 0;
   int recent_head_ = 0;
   void averagedRate(Eigen::Vector3d* w, double* window) const;
@@ -144,6 +166,12 @@ class Ekf {
   ins::StaticDetector detector_;
   std::array<double, kMaxMeasDim + 1> gate_threshold_{};  // by measurement dimension
   EkfStats stats_;
+  // Calibration states (empty unless options.calibrate.any()).
+  CalibrationLayout layout_;
+  CalibrationValues cal_;  // nominal
+  CalVector dc_;           // error estimate (feed-forward; zero in feedback mode)
+  CrossCovariance P_xc_;
+  CalMatrix P_cc_;
 };
 
 }  // namespace tandem::ekf

@@ -2,7 +2,9 @@
 // Drives an Ekf through an IMU log and GNSS epochs in time order. An IMU
 // interval that contains a GNSS epoch is split there (constant rates over the
 // interval, imu::splitSample), so every update happens at the measurement time;
-// any GNSS rate and irregular epochs work. Outputs are at every IMU sample end.
+// any GNSS rate and irregular epochs work. With a time-offset state the epoch is
+// processed where the current estimate places it (Ekf::gnssEventTime,
+// calibration_states.h). Outputs are at every IMU sample end.
 // With options.nhc the non-holonomic pseudo-measurement is applied at the first
 // IMU sample end at or after each multiple of 1/nhc_rate_hz from the start;
 // with options.zupt the zero-velocity/zero-rate pair at most every

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "tandem/core/gnss_epoch.h"
+#include "tandem/ekf/calibration_states.h"
 #include "tandem/ekf/error_state.h"
 
 namespace tandem::ekf {
@@ -21,11 +22,23 @@ inline constexpr int kMaxMeasDim = 6;
 using MeasVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxMeasDim, 1>;
 using MeasMatrix = Eigen::Matrix<double, Eigen::Dynamic, kStateDim, 0, kMaxMeasDim, kStateDim>;
 using MeasCovariance = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxMeasDim, kMaxMeasDim>;
+using MeasCalMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxMeasDim, kMaxCalibrationDim>;
 
 struct Measurement {
   MeasVector z;       // innovation (measured - predicted) at the nominal state
   MeasMatrix H;
   MeasCovariance R;
+  MeasCalMatrix Hc;   // columns of the calibration states (calibration_states.h); empty without them
+};
+
+// What the GNSS measurement needs for the calibration states: which are estimated,
+// the nominal shift of the model (delta^ - delta_p, zero when the epoch is processed
+// where the estimate places it) and the IMU's acceleration over the Earth (NED) there.
+struct GnssCalibrationTerms {
+  CalibrationLayout layout;
+  double delta = 0.0;                             // [s]
+  Eigen::Vector3d a_n = Eigen::Vector3d::Zero();  // [m/s^2]
 };
 
 // Position rows (always) and velocity rows (when use_velocity and the epoch has
@@ -33,10 +46,16 @@ struct Measurement {
 // w_ib_b is a body rate averaged over a short window; its white-noise variance
 // w_var (per axis, [rad^2/s^2]) enters R_v through the lever arm:
 // R_v += C [l x] diag(w_var) [l x]^T C^T.
+// With `cal` the antenna is the one at t - delta of core/antenna_model.h (position
+// o = C (l - delta w x l) - delta v, velocity v_a - delta a_n) and Hc holds the
+// columns of the estimated calibration states: position [-(v + C (w x l)), C (I - delta [w x])],
+// velocity [-a_n, C [w x] - [w_ie x] C] (antenna::positionOffsetJacobians,
+// antennaVelocityJacobianLever); with delta = 0 the z, H and R are the plain ones.
 Measurement gnssMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b,
                             const Eigen::Vector3d& p_b_a_b, const GnssEpoch& epoch,
                             bool use_velocity, double std_scale,
-                            const Eigen::Vector3d& w_var = Eigen::Vector3d::Zero());
+                            const Eigen::Vector3d& w_var = Eigen::Vector3d::Zero(),
+                            const GnssCalibrationTerms* cal = nullptr);
 
 // Non-holonomic constraint: the body-frame velocity of the point p_b_c_b (where the constraint
 // holds, e.g. the rear axle at the ground; relative to the IMU, body FRD) has no lateral and vertical

@@ -2,8 +2,8 @@
 // The `calibrate:` section of a Tandem run config (issue 12; all keys optional)
 // and the calibration output file.
 //   calibrate:
-//     time_offset: false        # estimate imu.time_offset_s (batch)
-//     lever_arm: false          # estimate gnss.lever_arm_m (batch)
+//     time_offset: false        # estimate imu.time_offset_s (batch and ekf)
+//     lever_arm: false          # estimate gnss.lever_arm_m (batch and ekf)
 //     mounting: false           # IMU-to-vehicle mounting: not implemented (true is an error)
 //     time_offset_std_s: 0.2    # prior 1-sigma about imu.time_offset_s
 //     lever_arm_std_m: 1.0      # prior 1-sigma per axis about gnss.lever_arm_m
