@@ -1,6 +1,9 @@
 #include "commands/calibration_outputs.h"
 
 #include <cmath>
+
+#include "tandem/core/rotation.h"
+#include "tandem/core/units.h"
 #include <filesystem>
 #include <sstream>
 
@@ -43,6 +46,21 @@ io::CalibrationEstimates filterCalibrationEstimates(const ekf::Ekf& filter, doub
     e.lever_arm_m = v.p_b_a_b;
     e.lever_arm_std_m = P.diagonal().segment<3>(layout.lever_arm).cwiseMax(0.0).cwiseSqrt();
   }
+  e.mounting_rpy_prior = eulerFromDcm(filter.options().nhc_R_v_b);
+  e.mounting_prior_std = o.mounting_std;
+  if (layout.mounting >= 0) {
+    // The ZYX angles of R_v_b and their covariance J P_mu J^T, J = d rpy(R_v_b Exp(-mu)) / d mu (numerical).
+    e.mounting_rpy = eulerFromDcm(v.R_v_b);
+    Eigen::Matrix3d J;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d d = Eigen::Vector3d::Unit(k) * 1e-6;
+      Eigen::Vector3d diff = eulerFromDcm(v.R_v_b * rotExp(-d)) - eulerFromDcm(v.R_v_b * rotExp(d));
+      for (int i = 0; i < 3; ++i) diff[i] = wrapPi(diff[i]);
+      J.col(k) = diff / 2e-6;
+    }
+    const Eigen::Matrix3d P_mu = P.block<3, 3>(layout.mounting, layout.mounting);
+    e.mounting_rpy_std = (J * P_mu * J.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
+  }
   return e;
 }
 
@@ -72,6 +90,19 @@ std::string calibrationSummary(const io::CalibrationEstimates& e) {
     s << " +- " << e.lever_arm_prior_std_m << "; x/y/z " << io::observabilityNote(sd.x(), e.lever_arm_prior_std_m)
       << "/" << io::observabilityNote(sd.y(), e.lever_arm_prior_std_m) << "/"
       << io::observabilityNote(sd.z(), e.lever_arm_prior_std_m) << ")";
+  }
+  if (e.mounting_rpy) {
+    const double deg = units::kRadToDeg;
+    const Eigen::Vector3d rpy = *e.mounting_rpy * deg;
+    const Eigen::Vector3d sd = e.mounting_rpy_std.value_or(Eigen::Vector3d::Constant(NAN)) * deg;
+    const Eigen::Vector3d prior = e.mounting_rpy_prior * deg;
+    s << (e.time_offset_s || e.lever_arm_m ? ";" : "") << " NHC mounting rpy [" << rpy.x() << ", " << rpy.y() << ", "
+      << rpy.z() << "] deg +- [" << sd.x() << ", " << sd.y() << ", " << sd.z() << "] (prior [" << prior.x() << ", "
+      << prior.y() << ", " << prior.z() << "] +- " << e.mounting_prior_std * deg << "; roll/pitch/yaw ";
+    for (int k = 0; k < 3; ++k) {
+      s << (k ? "/" : "") << io::observabilityNote(sd[k] / deg, e.mounting_prior_std);
+    }
+    s << ")";
   }
   return s.str();
 }

@@ -225,6 +225,7 @@ Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& in
   options.nhc = c.nhc;
   options.nhc_std = c.nhc_std;
   options.nhc_p_b_c_b = c.nhc_p_b_c_b;
+  options.nhc_R_v_b = quatFromEuler(c.nhc_mounting_rpy).toRotationMatrix();
   options.nhc_rate_hz = c.nhc_rate_hz;
   options.zupt = c.zupt;
   options.zupt_rate_hz = c.zupt_rate_hz;
@@ -241,6 +242,8 @@ Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& in
   options.calibrate.lever_arm = cal.value().lever_arm;
   options.calibrate.time_offset_std = cal.value().time_offset_std;
   options.calibrate.lever_arm_std = cal.value().lever_arm_std;
+  options.calibrate.mounting = cal.value().mounting && options.nhc;  // seen through the NHC only
+  options.calibrate.mounting_std = cal.value().mounting_std;
   return setup;
 }
 
@@ -273,6 +276,8 @@ Result<RecalibratedRun> recalibratedRun(const io::RunConfig& config, const RunIn
   if (!setup) return setup.error();
   run.setup = std::move(setup).value();
   run.setup.options.calibrate = ekf::CalibrationStateOptions{};
+  // The mounting is not a typed member of the config (ekf: is re-read from its file): set it here.
+  if (estimates.mounting_rpy) run.setup.options.nhc_R_v_b = quatFromEuler(*estimates.mounting_rpy).toRotationMatrix();
   return run;
 }
 

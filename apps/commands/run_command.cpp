@@ -149,7 +149,8 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     }
     if (name == "window_rt") wanted[0].second = &smoother_outputs.window_rt_path;
     if (name == "batch") wanted[0].second = &smoother_outputs.batch_path;
-    if (name == "batch" && calibrate_config.value().any()) {
+    // The batch writes calibration.yaml unless the mounting is asked for (the ekf's only).
+    if (name == "batch" && calibrate_config.value().any() && !calibrate_config.value().mounting) {
       wanted.emplace_back("calibration.yaml", &smoother_outputs.calibration_path);
       wanted.emplace_back("calibrated_config.yaml", &smoother_outputs.calibrated_config_path);
     }
@@ -160,7 +161,7 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     }
   }
   // Without the batch, the filter's calibration (ekf, or the ekf run under rts) is the one written.
-  if (calibrate_config.value().any() && smoother_outputs.batch_path.empty() &&
+  if (calibrate_config.value().any() && smoother_outputs.calibration_path.empty() &&
       (!filter_outputs.ekf_path.empty() || !filter_outputs.rts_path.empty())) {
     for (const auto& [file, target] : {std::pair<std::string, std::string*>{"calibration.yaml", &filter_outputs.calibration_path},
                                        {"calibrated_config.yaml", &filter_outputs.calibrated_config_path}}) {
@@ -178,9 +179,17 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     }
   }
 
+  if (calibrate_config.value().mounting) {
+    auto ekf_config = io::loadEkfConfig(config.value());
+    if (ekf_config && !ekf_config.value().nhc) {
+      out << "note: calibrate.mounting is seen through the non-holonomic constraint only; ekf.nhc is off, so the "
+             "mounting is not estimated\n";
+    }
+  }
   if (calibrate_config.value().any()) {
-    out << "note: calibrate: is estimated by ekf (rts smooths a second run with the ekf's estimates) and batch; "
-           "window, window_rt and ins use the configured values\n";
+    out << "note: calibrate: is estimated by ekf (rts smooths a second run with the ekf's estimates) and batch "
+           "(time offset and lever arm; the mounting by ekf only); window, window_rt and ins use the configured "
+           "values\n";
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto inputs = loadInputs(config.value());  // NOLINT: modified by applyOutages below

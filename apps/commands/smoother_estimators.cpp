@@ -125,6 +125,7 @@ Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
   o.nhc = setup.options.nhc;
   o.nhc_std = setup.options.nhc_std;
   o.nhc_p_b_c_b = setup.options.nhc_p_b_c_b;
+  o.nhc_R_v_b = setup.options.nhc_R_v_b;
   o.nhc_rate_hz = setup.options.nhc_rate_hz;
   o.zupt = setup.options.zupt;
   o.zupt_rate_hz = setup.options.zupt_rate_hz;

@@ -1,5 +1,7 @@
 #include "tandem/ekf/calibration_states.h"
 
+#include "tandem/core/rotation.h"
+
 namespace tandem::ekf {
 
 CalibrationLayout calibrationLayout(const CalibrationStateOptions& options) {
@@ -12,6 +14,10 @@ CalibrationLayout calibrationLayout(const CalibrationStateOptions& options) {
     layout.lever_arm = layout.dim;
     layout.dim += 3;
   }
+  if (options.mounting) {
+    layout.mounting = layout.dim;
+    layout.dim += 3;
+  }
   return layout;
 }
 
@@ -20,6 +26,8 @@ CalibrationValues applyCalibrationCorrection(const CalibrationValues& values, co
   CalibrationValues out = values;
   if (layout.time_offset >= 0) out.delta += dc[layout.time_offset];
   if (layout.lever_arm >= 0) out.p_b_a_b += dc.segment<3>(layout.lever_arm);
+  // R_b_v' = Exp(mu) R_b_v, so R_v_b' = R_v_b Exp(-mu).
+  if (layout.mounting >= 0) out.R_v_b = out.R_v_b * rotExp(Eigen::Vector3d(-dc.segment<3>(layout.mounting)));
   return out;
 }
 
@@ -28,6 +36,9 @@ CalMatrix initialCalibrationCovariance(const CalibrationStateOptions& options, c
   if (layout.time_offset >= 0) P(layout.time_offset, layout.time_offset) = options.time_offset_std * options.time_offset_std;
   if (layout.lever_arm >= 0) {
     P.block<3, 3>(layout.lever_arm, layout.lever_arm).diagonal().setConstant(options.lever_arm_std * options.lever_arm_std);
+  }
+  if (layout.mounting >= 0) {
+    P.block<3, 3>(layout.mounting, layout.mounting).diagonal().setConstant(options.mounting_std * options.mounting_std);
   }
   return P;
 }

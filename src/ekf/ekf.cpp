@@ -44,6 +44,7 @@ Ekf::Ekf(const FilterState& initial, const StateMatrix& P0, const EkfOptions& op
   }
   layout_ = ekf::calibrationLayout(options.calibrate);
   cal_.p_b_a_b = options.p_b_a_b;
+  cal_.R_v_b = options.nhc_R_v_b;
   dc_.setZero(layout_.dim);
   P_xc_.setZero(kStateDim, layout_.dim);
   P_cc_ = initialCalibrationCovariance(options.calibrate, layout_);
@@ -150,8 +151,13 @@ UpdateResult Ekf::updateGnss(const GnssEpoch& epoch) {
 UpdateResult Ekf::updateNonHolonomic() {
   Eigen::Vector3d w_lever, w_var;
   leverRate(&w_lever, &w_var);
-  const Measurement m =
-      nonHolonomicMeasurement(nominal_.nav, options_.nhc_std, options_.nhc_p_b_c_b, w_lever, w_var);
+  Measurement m =
+      nonHolonomicMeasurement(nominal_.nav, options_.nhc_std, options_.nhc_p_b_c_b, w_lever, w_var, cal_.R_v_b);
+  if (layout_.mounting >= 0) {
+    m.Hc.setZero(2, layout_.dim);
+    m.Hc.block<2, 3>(0, layout_.mounting) =
+        nonHolonomicMountingJacobian(nominal_.nav, options_.nhc_p_b_c_b, w_lever, cal_.R_v_b);
+  }
   UpdateResult result = applyMeasurement(m, false);
   if (result.accepted) {
     ++stats_.nhc_updates;

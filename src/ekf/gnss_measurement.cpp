@@ -78,22 +78,29 @@ Measurement gnssMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b,
 
 Measurement nonHolonomicMeasurement(const NavState& nav, const Eigen::Vector2d& std,
                                     const Eigen::Vector3d& p_b_c_b, const Eigen::Vector3d& w_ib_b,
-                                    const Eigen::Vector3d& w_var) {
+                                    const Eigen::Vector3d& w_var, const Eigen::Matrix3d& R_v_b) {
   Measurement m;
   m.z.setZero(2);
   m.H.setZero(2, kStateDim);
   m.R.setZero(2, 2);
   const Eigen::Matrix3d R_b_n = nav.q_n_b.toRotationMatrix().transpose();
-  const Eigen::Vector3d v_c = R_b_n * nav.v_eb_n + w_ib_b.cross(p_b_c_b);
-  const Eigen::Matrix3d L = skew(p_b_c_b);
+  const Eigen::Matrix3d R_v_n = R_v_b * R_b_n;
+  const Eigen::Vector3d v_c = R_v_b * (R_b_n * nav.v_eb_n + w_ib_b.cross(p_b_c_b));
+  const Eigen::Matrix3d L = R_v_b * skew(p_b_c_b);
   m.z = -v_c.tail<2>();
-  m.H.block<2, 3>(0, kVel) = R_b_n.bottomRows<2>();
-  m.H.block<2, 3>(0, kAtt) = (R_b_n * skew(nav.v_eb_n)).bottomRows<2>();
+  m.H.block<2, 3>(0, kVel) = R_v_n.bottomRows<2>();
+  m.H.block<2, 3>(0, kAtt) = (R_v_n * skew(nav.v_eb_n)).bottomRows<2>();
   m.H.block<2, 3>(0, kBg) = L.bottomRows<2>();
   m.H.block<2, 3>(0, kSg) = (L * w_ib_b.asDiagonal()).bottomRows<2>();
   m.R = Eigen::Matrix2d(std.cwiseAbs2().asDiagonal()) +
         (L * w_var.asDiagonal() * L.transpose()).bottomRightCorner<2, 2>();
   return m;
+}
+
+Eigen::Matrix<double, 2, 3> nonHolonomicMountingJacobian(const NavState& nav, const Eigen::Vector3d& p_b_c_b,
+                                                         const Eigen::Vector3d& w_ib_b, const Eigen::Matrix3d& R_v_b) {
+  const Eigen::Vector3d v_c = nav.q_n_b.toRotationMatrix().transpose() * nav.v_eb_n + w_ib_b.cross(p_b_c_b);
+  return (R_v_b * skew(v_c)).bottomRows<2>();
 }
 
 Measurement zeroVelocityMeasurement(const NavState& nav, double std) {

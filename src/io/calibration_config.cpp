@@ -32,12 +32,6 @@ Result<CalibrateConfig> loadCalibrateConfig(const RunConfig& config) {
   f.number(c, s, "mounting_std_deg", units::kDegToRad, Sign::kPositive, Need::kOptional,
            out.mounting_std);
   if (!f.ok()) return f.error();
-  if (out.mounting) {
-    f.fail(c["mounting"],
-           "calibrate.mounting: the IMU-to-vehicle mounting estimate is not implemented yet "
-           "(expected false; time_offset and lever_arm are)");
-    return f.error();
-  }
   return out;
 }
 
@@ -58,6 +52,8 @@ void emitVector(YAML::Emitter& out, const Eigen::Vector3d& v) {
 Status writeCalibrationFile(const std::string& path, const CalibrationEstimates& e) {
   const bool dt = e.time_offset_s && e.time_offset_std_s && e.time_offset_prior_std_s;
   const bool lever = e.lever_arm_m && e.lever_arm_std_m;
+  const bool mounting = e.mounting_rpy && e.mounting_rpy_std;
+  const double deg = units::kRadToDeg;
   YAML::Emitter out;
   out << YAML::BeginMap;
   out << YAML::Key << "estimator" << YAML::Value << e.estimator;
@@ -71,6 +67,11 @@ Status writeCalibrationFile(const std::string& path, const CalibrationEstimates&
     emitVector(out, *e.lever_arm_m);
     out << YAML::EndMap;
   }
+  if (mounting) {
+    out << YAML::Key << "ekf" << YAML::Value << YAML::BeginMap << YAML::Key << "nhc_mounting_rpy_deg" << YAML::Value;
+    emitVector(out, *e.mounting_rpy * deg);
+    out << YAML::EndMap;
+  }
   out << YAML::Key << "std" << YAML::Value << YAML::BeginMap;
   if (dt) {
     out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap << YAML::Key << "time_offset_s"
@@ -80,6 +81,11 @@ Status writeCalibrationFile(const std::string& path, const CalibrationEstimates&
     out << YAML::Key << "gnss" << YAML::Value << YAML::BeginMap << YAML::Key << "lever_arm_m"
         << YAML::Value;
     emitVector(out, *e.lever_arm_std_m);
+    out << YAML::EndMap;
+  }
+  if (mounting) {
+    out << YAML::Key << "ekf" << YAML::Value << YAML::BeginMap << YAML::Key << "nhc_mounting_rpy_deg" << YAML::Value;
+    emitVector(out, *e.mounting_rpy_std * deg);
     out << YAML::EndMap;
   }
   out << YAML::EndMap;
@@ -97,6 +103,12 @@ Status writeCalibrationFile(const std::string& path, const CalibrationEstimates&
     out << YAML::Key << "lever_arm_std_m" << YAML::Value
         << detail::exactText(e.lever_arm_prior_std_m) << YAML::EndMap;
   }
+  if (mounting) {
+    out << YAML::Key << "ekf" << YAML::Value << YAML::BeginMap << YAML::Key << "nhc_mounting_rpy_deg" << YAML::Value;
+    emitVector(out, e.mounting_rpy_prior * deg);
+    out << YAML::Key << "mounting_std_deg" << YAML::Value << detail::exactText(e.mounting_prior_std * deg)
+        << YAML::EndMap;
+  }
   out << YAML::EndMap;
   // Observability: a component whose std the data barely reduced is the prior's, not a measurement.
   out << YAML::Key << "observability" << YAML::Value << YAML::BeginMap;
@@ -111,6 +123,12 @@ Status writeCalibrationFile(const std::string& path, const CalibrationEstimates&
     for (int k = 0; k < 3; ++k) {
       out << observabilityNote((*e.lever_arm_std_m)[k], e.lever_arm_prior_std_m);
     }
+    out << YAML::EndSeq << YAML::EndMap;
+  }
+  if (mounting) {
+    out << YAML::Key << "ekf" << YAML::Value << YAML::BeginMap << YAML::Key << "nhc_mounting_rpy_deg" << YAML::Value
+        << YAML::Flow << YAML::BeginSeq;
+    for (int k = 0; k < 3; ++k) out << observabilityNote((*e.mounting_rpy_std)[k], e.mounting_prior_std);
     out << YAML::EndSeq << YAML::EndMap;
   }
   out << YAML::EndMap;
@@ -139,6 +157,15 @@ RunConfig calibratedConfig(const RunConfig& config, const CalibrationEstimates& 
   absolute(out.output_dir);
   if (e.time_offset_s) out.imu.time_offset_s = *e.time_offset_s;
   if (e.lever_arm_m && out.gnss) out.gnss->p_b_a_b = *e.lever_arm_m;
+  if (e.mounting_rpy) {
+    YAML::Node ekf = out.reserved_sections.count("ekf") ? YAML::Load(out.reserved_sections["ekf"]) : YAML::Node();
+    if (!ekf.IsMap()) ekf = YAML::Node(YAML::NodeType::Map);
+    YAML::Node rpy(YAML::NodeType::Sequence);
+    rpy.SetStyle(YAML::EmitterStyle::Flow);
+    for (int k = 0; k < 3; ++k) rpy.push_back(detail::exactText((*e.mounting_rpy)[k] * units::kRadToDeg));
+    ekf["nhc_mounting_rpy_deg"] = rpy;
+    out.reserved_sections["ekf"] = YAML::Dump(ekf);
+  }
   return out;
 }
 

@@ -21,7 +21,7 @@ Result<EkfConfig> loadEkfConfig(const RunConfig& config) {
   f.checkMap(ekf, s,
              {"mode", "gate_probability", "gate_reopen_after", "float_std_factor", "single_std_factor",
               "align_min_speed_m_s", "align_static_speed_m_s", "align_max_static_s", "gyrocompass", "gsf_models", "gsf_yaw_std_deg", "nhc",
-              "nhc_std_m_s", "nhc_rate_hz", "nhc_lever_arm_m", "zupt", "zupt_rate_hz", "zupt_std_m_s", "zaru_std_deg_s",
+              "nhc_std_m_s", "nhc_rate_hz", "nhc_lever_arm_m", "nhc_mounting_rpy_deg", "zupt", "zupt_rate_hz", "zupt_std_m_s", "zaru_std_deg_s",
               "static_window_s", "static_gyro_std_deg_s", "static_accel_std_m_s2", "static_max_rate_deg_s"});
   f.choice(ekf, s, "mode", {"feedback", "feedforward"}, out.mode);
   f.number(ekf, s, "gate_probability", 1.0, detail::Sign::kNonNegative, detail::Need::kOptional,
@@ -47,6 +47,7 @@ Result<EkfConfig> loadEkfConfig(const RunConfig& config) {
   f.vector2(ekf, s, "nhc_std_m_s", 1.0, detail::Sign::kPositive, true, out.nhc_std);
   f.number(ekf, s, "nhc_rate_hz", 1.0, detail::Sign::kPositive, detail::Need::kOptional, out.nhc_rate_hz);
   f.vector3(ekf, s, "nhc_lever_arm_m", 1.0, detail::Sign::kAny, false, out.nhc_p_b_c_b);
+  f.vector3(ekf, s, "nhc_mounting_rpy_deg", units::kDegToRad, detail::Sign::kAny, false, out.nhc_mounting_rpy);
   const double deg = units::kDegToRad;
   f.boolean(ekf, s, "zupt", out.zupt);
   f.number(ekf, s, "zupt_rate_hz", 1.0, detail::Sign::kPositive, detail::Need::kOptional, out.zupt_rate_hz);

@@ -156,6 +156,7 @@ std::vector<ekf::FilterState> filterNodes(const NodeSchedule& schedule, const im
   o.nhc = options.nhc;
   o.nhc_std = options.nhc_std;
   o.nhc_p_b_c_b = options.nhc_p_b_c_b;
+  o.nhc_R_v_b = options.nhc_R_v_b;
   o.nhc_rate_hz = options.nhc_rate_hz;
   o.zupt = options.zupt;
   o.zupt_rate_hz = options.zupt_rate_hz;

@@ -176,9 +176,12 @@ factors::NhcLever ChainGraph::nhcLever(const IntervalData& interval, std::size_t
     sum += interval.previous.dtheta_b;
     window += interval.previous.dt;
   }
-  if (window <= 0.0) return factors::NhcLever(options_.nhc_std, options_.nhc_p_b_c_b);
+  if (window <= 0.0) {
+    return factors::NhcLever(options_.nhc_std, options_.nhc_p_b_c_b, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                             options_.nhc_R_v_b);
+  }
   return factors::NhcLever(options_.nhc_std, options_.nhc_p_b_c_b, sum / window,
-                           options_.noise.arw.cwiseAbs2() / window);
+                           options_.noise.arw.cwiseAbs2() / window, options_.nhc_R_v_b);
 }
 
 void ChainGraph::reintegrateInstants(ChainNode& n, const preint::SensorVector& sensors) {

@@ -144,6 +144,41 @@ TEST(NonHolonomic, JacobianMatchesNumericalDifferences) {
     EXPECT_LT((numeric - m.H.col(i)).norm(), 1e-6 * (1.0 + numeric.norm())) << "column " << i;
   }
   EXPECT_GT((m.H.block<2, 3>(0, kBg).norm()), 0.1);  // the lever arm makes the gyro errors observable
+  // Mounted 1/3/5 deg (roll, pitch, yaw) in the vehicle: the same check.
+  const Eigen::Matrix3d R_v_b =
+      quatFromEuler(Eigen::Vector3d(degToRad(1.0), degToRad(3.0), degToRad(5.0))).toRotationMatrix().transpose();
+  const auto mounted = [&](const FilterState& x) {
+    const Eigen::Vector3d w = (w_raw - x.sensors.gyro_bias)
+                                  .cwiseQuotient(Eigen::Vector3d::Ones() + x.sensors.gyro_scale);
+    return nonHolonomicMeasurement(x.nav, nhc_std, p_b_c_b, w, Eigen::Vector3d::Zero(), R_v_b);
+  };
+  const Measurement mm = mounted(s);
+  for (int i = 0; i < kStateDim; ++i) {
+    StateVector dx = StateVector::Zero();
+    dx[i] = 1e-6;
+    const MeasVector numeric = -(mounted(applyCorrection(s, dx)).z - mounted(applyCorrection(s, -dx)).z) / 2e-6;
+    EXPECT_LT((numeric - mm.H.col(i)).norm(), 1e-6 * (1.0 + numeric.norm())) << "mounted, column " << i;
+  }
+  // 5 deg of yaw mounting at ~10 m/s forward: ~0.9 m/s of apparent lateral velocity.
+  EXPECT_GT(std::abs(mm.z[0] - m.z[0]), 0.5);
+  // The mounting state's columns: h(R_v_b (+) mu) against d h / d mu (calibration_states.h's (+)).
+  CalibrationStateOptions o;
+  o.mounting = true;
+  const CalibrationLayout layout = calibrationLayout(o);
+  const Eigen::Matrix<double, 2, 3> J = nonHolonomicMountingJacobian(s.nav, p_b_c_b, w_raw, R_v_b);
+  for (int k = 0; k < 3; ++k) {
+    CalVector dc = CalVector::Zero(layout.dim);
+    dc[layout.mounting + k] = 1e-6;
+    CalibrationValues v;
+    v.R_v_b = R_v_b;
+    const Eigen::Matrix3d plus = applyCalibrationCorrection(v, layout, dc).R_v_b;
+    const Eigen::Matrix3d minus = applyCalibrationCorrection(v, layout, -dc).R_v_b;
+    const auto h = [&](const Eigen::Matrix3d& M) {
+      return Eigen::Vector2d(-nonHolonomicMeasurement(s.nav, nhc_std, p_b_c_b, w_raw, Eigen::Vector3d::Zero(), M).z);
+    };
+    const Eigen::Vector2d numeric = (h(plus) - h(minus)) / 2e-6;
+    EXPECT_LT((numeric - J.col(k)).norm(), 1e-6 * (1.0 + numeric.norm())) << "mounting " << k;
+  }
   EXPECT_NEAR(m.R(0, 0), 0.01, 1e-15);  // lateral
   EXPECT_NEAR(m.R(1, 1), 0.09, 1e-15);  // vertical
   // Without a lever arm: the IMU's own velocity.

@@ -10,6 +10,8 @@
 #include "../preint/preint_support.h"
 #include "factor_test_support.h"
 #include "tandem/core/perturbation.h"
+#include "tandem/core/rotation.h"
+#include "tandem/core/units.h"
 #include "tandem/ekf/error_state.h"
 #include "tandem/ekf/gnss_measurement.h"
 #include "tandem/factors/gnss_factors.h"
@@ -229,9 +231,15 @@ TEST(GnssFactors, AreTheFiltersMeasurementWhitened) {
 }
 
 // A constraint point 1.5 m ahead of, 0.2 m right of and 0.8 m below the IMU; a rate and its noise.
-factors::NhcLever someLever(const Eigen::Vector2d& std_m_s) {
+factors::NhcLever someLever(const Eigen::Vector2d& std_m_s,
+                            const Eigen::Matrix3d& R_v_b = Eigen::Matrix3d::Identity()) {
   return factors::NhcLever(std_m_s, Eigen::Vector3d(1.5, 0.2, 0.8), Eigen::Vector3d(0.05, -0.1, 0.3),
-                           Eigen::Vector3d::Constant(1e-6));
+                           Eigen::Vector3d::Constant(1e-6), R_v_b);
+}
+
+// An IMU mounted 3 deg pitched, 5 deg yawed and 1 deg rolled in the vehicle.
+Eigen::Matrix3d someMounting() {
+  return quatFromEuler(Eigen::Vector3d(1.0, 3.0, 5.0) * units::kDegToRad).toRotationMatrix().transpose();
 }
 
 TEST(NonHolonomicFactor, GradientCheckerAndZeroForForwardMotion) {
@@ -242,6 +250,8 @@ TEST(NonHolonomicFactor, GradientCheckerAndZeroForForwardMotion) {
                                                  Eigen::Vector3d(0.05, -0.1, 0.3), Eigen::Vector3d::Constant(1e-6)));
     checkGradients(f, {&kNav, nullptr}, {n.nav, n.s.data()}, 1e-6, "NonHolonomicFactor");
   }
+  const NonHolonomicFactor mounted(someLever(Eigen::Vector2d(0.1, 0.3), someMounting()));
+  checkGradients(mounted, {&kNav, nullptr}, {n.nav, n.s.data()}, 1e-6, "NonHolonomicFactor (mounted)");
   // Without a lever arm each component is whitened by its own std.
   const double* pn[2] = {n.nav, n.s.data()};
   Eigen::Vector2d e_f, e_same;
@@ -263,18 +273,20 @@ TEST(NonHolonomicFactor, IsTheFiltersMeasurementWhitened) {
   const sim::SimOutput& sim = agileDrive();
   const preint::SensorVector s = someSensors();
   Node n = nodeFrom(perturbed(sim.truth[1800], 0.7), s);
-  const factors::NhcLever lever = someLever(Eigen::Vector2d(0.1, 0.3));
-  const double* pn[2] = {n.nav, n.s.data()};
-  Eigen::Vector2d e;
-  NonHolonomicFactor(lever).Evaluate(pn, e.data(), nullptr);
-  const Eigen::Vector3d w = (lever.w_raw - s.segment<3>(preint::kGyroBias))
-                                .cwiseQuotient(Eigen::Vector3d::Ones() + s.segment<3>(preint::kGyroScale));
-  const ekf::Measurement m = ekf::nonHolonomicMeasurement(factors::navFromBlock(n.nav), Eigen::Vector2d(0.1, 0.3),
-                                                          lever.lever, w, Eigen::Vector3d::Constant(1e-6));
-  const Eigen::Vector2d h = -m.z;
-  EXPECT_LT((e - lever.sqrt_info * h).norm(), 1e-12 * (1.0 + e.norm()));
-  const Eigen::Matrix2d info = lever.sqrt_info.transpose() * lever.sqrt_info;
-  EXPECT_LT((info * m.R - Eigen::Matrix2d::Identity()).norm(), 1e-9);
+  for (const Eigen::Matrix3d& R_v_b : {Eigen::Matrix3d(Eigen::Matrix3d::Identity()), someMounting()}) {
+    const factors::NhcLever lever = someLever(Eigen::Vector2d(0.1, 0.3), R_v_b);
+    const double* pn[2] = {n.nav, n.s.data()};
+    Eigen::Vector2d e;
+    NonHolonomicFactor(lever).Evaluate(pn, e.data(), nullptr);
+    const Eigen::Vector3d w = (lever.w_raw - s.segment<3>(preint::kGyroBias))
+                                  .cwiseQuotient(Eigen::Vector3d::Ones() + s.segment<3>(preint::kGyroScale));
+    const ekf::Measurement m = ekf::nonHolonomicMeasurement(factors::navFromBlock(n.nav), Eigen::Vector2d(0.1, 0.3),
+                                                            lever.lever, w, Eigen::Vector3d::Constant(1e-6), R_v_b);
+    const Eigen::Vector2d h = -m.z;
+    EXPECT_LT((e - lever.sqrt_info * h).norm(), 1e-12 * (1.0 + e.norm()));
+    const Eigen::Matrix2d info = lever.sqrt_info.transpose() * lever.sqrt_info;
+    EXPECT_LT((info * m.R - Eigen::Matrix2d::Identity()).norm(), 1e-9);
+  }
 }
 
 TEST(IntervalNhcFactor, GradientCheckerAndEqualToTheNodeConstraintAtTheTruth) {
@@ -308,7 +320,8 @@ TEST(IntervalNhcFactor, GradientCheckerAndEqualToTheNodeConstraintAtTheTruth) {
         testing::preintegrate(sim.imu_true, sim.truth, a, b, someSensors(), noise);
     Node x = nodeFrom(perturbed(sim.truth[a], 0.7), someSensors() * 1.7);
     for (const factors::NhcLever& l : std::vector<factors::NhcLever>{someLever(Eigen::Vector2d(0.1, 0.3)),
-                                                                      factors::NhcLever(Eigen::Vector2d(0.1, 0.3))}) {
+                                                                      factors::NhcLever(Eigen::Vector2d(0.1, 0.3)),
+                                                                      someLever(Eigen::Vector2d(0.1, 0.3), someMounting())}) {
       const IntervalNhcFactor g(pre, g_n, w_ie, l);
       checkGradients(g, {&kNav, nullptr}, {x.nav, x.s.data()}, 1e-6, "IntervalNhcFactor");
     }

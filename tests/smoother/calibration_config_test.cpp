@@ -1,11 +1,11 @@
-// The `calibrate:` section (every key, defaults, file:line errors, mounting not
-// implemented), calibration.yaml (keys, std, observability notes) and the
+// The `calibrate:` section (every key, defaults, file:line errors), calibration.yaml (keys, std, observability notes) and the
 // calibrated config (estimates applied, read back by loadRunConfig).
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include "../io/io_test_support.h"
 #include "tandem/io/calibration_config.h"
+#include "tandem/io/estimator_config.h"
 
 namespace tandem::io {
 namespace {
@@ -46,7 +46,7 @@ TEST(CalibrateConfig, ErrorsNameFileAndLine) {
   const std::vector<std::string> cases = {
       "calibrate:\n  time_ofset: true\n", "calibrate:\n  lever_arm: maybe\n",
       "calibrate:\n  time_offset_std_s: 0\n", "calibrate:\n  lever_arm_std_m: -1\n",
-      "calibrate:\n  mounting: true\n"};
+      "calibrate:\n  mounting_std_deg: 0\n"};
   for (const std::string& text : cases) {
     TempDir dir;
     auto run = loadRunConfig(dir.write("bad.yaml", "imu: {file: /abs/imu.txt, rate_hz: 200}\n" + text));
@@ -59,8 +59,8 @@ TEST(CalibrateConfig, ErrorsNameFileAndLine) {
   auto run = loadRunConfig(dir.write("m.yaml", "imu: {file: /abs/imu.txt, rate_hz: 200}\ncalibrate: {mounting: true}\n"));
   ASSERT_TRUE(run.ok());
   auto c = loadCalibrateConfig(run.value());
-  ASSERT_FALSE(c.ok());
-  EXPECT_NE(c.error().message.find("not implemented"), std::string::npos) << c.error().message;
+  ASSERT_TRUE(c.ok()) << c.error().message;  // the ekf estimates the mounting (through the NHC)
+  EXPECT_TRUE(c.value().mounting);
 }
 
 TEST(CalibrationFile, KeysStdAndObservability) {
@@ -84,6 +84,18 @@ TEST(CalibrationFile, KeysStdAndObservability) {
   EXPECT_EQ(y["observability"]["imu"]["time_offset_s"].as<std::string>(), "measured");
   EXPECT_EQ(y["observability"]["gnss"]["lever_arm_m"][0].as<std::string>(), "measured");
   EXPECT_EQ(y["observability"]["gnss"]["lever_arm_m"][2].as<std::string>(), "prior-dominated");
+  // The mounting under the ekf's key, in degrees; its roll at the prior.
+  e.estimator = "ekf";
+  e.mounting_rpy = Eigen::Vector3d(0.1, 2.0, -3.0) * 0.017453292519943295;
+  e.mounting_rpy_std = Eigen::Vector3d(4.0, 0.05, 0.1) * 0.017453292519943295;
+  e.mounting_prior_std = 5.0 * 0.017453292519943295;
+  ASSERT_TRUE(writeCalibrationFile(path, e).ok());
+  const YAML::Node m = YAML::LoadFile(path);
+  EXPECT_NEAR(m["ekf"]["nhc_mounting_rpy_deg"][1].as<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(m["std"]["ekf"]["nhc_mounting_rpy_deg"][2].as<double>(), 0.1, 1e-12);
+  EXPECT_NEAR(m["prior"]["ekf"]["mounting_std_deg"].as<double>(), 5.0, 1e-12);
+  EXPECT_EQ(m["observability"]["ekf"]["nhc_mounting_rpy_deg"][0].as<std::string>(), "prior-dominated");
+  EXPECT_EQ(m["observability"]["ekf"]["nhc_mounting_rpy_deg"][1].as<std::string>(), "measured");
 }
 
 TEST(CalibratedConfig, EstimatesAppliedAndReadBack) {
@@ -106,6 +118,19 @@ calibrate: {time_offset: true, lever_arm: true}
   EXPECT_EQ(back.value().imu.time_offset_s, -0.125);
   EXPECT_EQ(back.value().gnss->p_b_a_b, Eigen::Vector3d(0.0, -0.05, 0.0));
   EXPECT_EQ(back.value().imu.file, run.value().imu.file);
+  // The mounting goes into the ekf: section (kept with its other keys) and is read back by loadEkfConfig.
+  e.mounting_rpy = Eigen::Vector3d(0.0, 0.02, -0.05);
+  const std::string out2 = dir.file("sub_mounted.yaml");
+  io::RunConfig with_ekf = run.value();
+  with_ekf.reserved_sections["ekf"] = "nhc: true\n";
+  ASSERT_TRUE(writeRunConfig(out2, calibratedConfig(with_ekf, e)).ok());
+  auto mounted = loadRunConfig(out2);
+  ASSERT_TRUE(mounted.ok()) << mounted.error().message;
+  auto ekf = loadEkfConfig(mounted.value());
+  ASSERT_TRUE(ekf.ok()) << ekf.error().message;
+  EXPECT_TRUE(ekf.value().nhc);
+  EXPECT_NEAR(ekf.value().nhc_mounting_rpy.y(), 0.02, 1e-12);
+  EXPECT_NEAR(ekf.value().nhc_mounting_rpy.z(), -0.05, 1e-12);
   auto cal = loadCalibrateConfig(back.value());  // the section is kept: a second run calibrates again
   ASSERT_TRUE(cal.ok());
   EXPECT_TRUE(cal.value().time_offset && cal.value().lever_arm);

@@ -53,6 +53,7 @@ inline ekf::EkfOptions filterOptionsFor(const smoother::SmootherOptions& so) {
   o.nhc = so.nhc;
   o.nhc_std = so.nhc_std;
   o.nhc_p_b_c_b = so.nhc_p_b_c_b;
+  o.nhc_R_v_b = so.nhc_R_v_b;
   o.nhc_rate_hz = so.nhc_rate_hz;
   o.zupt = so.zupt;
   o.zupt_rate_hz = so.zupt_rate_hz;

@@ -50,6 +50,8 @@ struct EkfOptions {
   Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);
   // Where the constraint holds (e.g. the rear axle at the ground), relative to the IMU, body FRD [m].
   Eigen::Vector3d nhc_p_b_c_b = Eigen::Vector3d::Zero();
+  // The vehicle frame the constraint holds in (the IMU's mounting): R_v_b maps body to vehicle axes.
+  Eigen::Matrix3d nhc_R_v_b = Eigen::Matrix3d::Identity();
   // Zero-velocity and zero-angular-rate updates while the IMU window is static
   // (ins::StaticDetector), at zupt_rate_hz; off by default.
   bool zupt = false;

@@ -65,10 +65,18 @@ Measurement gnssMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b,
 // The Earth-rate part of the point's body velocity, -(R_b_n w_ie) x l (< 1e-4 m/s for l < 1.5 m),
 // is dropped, here and in the smoother's NHC factors. std: lateral, vertical [m/s]; w_ib_b the
 // averaged body rate and w_var its white-noise variance, added to R through the lever arm.
+// R_v_b: the vehicle frame the constraint holds in (the IMU mounted rotated in the vehicle):
+// z = -E R_v_b (R_b_n v + w x l), every row above premultiplied by R_v_b (R too).
 Measurement nonHolonomicMeasurement(const NavState& nav, const Eigen::Vector2d& std,
                                     const Eigen::Vector3d& p_b_c_b = Eigen::Vector3d::Zero(),
                                     const Eigen::Vector3d& w_ib_b = Eigen::Vector3d::Zero(),
-                                    const Eigen::Vector3d& w_var = Eigen::Vector3d::Zero());
+                                    const Eigen::Vector3d& w_var = Eigen::Vector3d::Zero(),
+                                    const Eigen::Matrix3d& R_v_b = Eigen::Matrix3d::Identity());
+
+// d h / d mu of that measurement (h = -z) for the mounting state of calibration_states.h,
+// R_b_v' = Exp(mu) R_b_v: E R_v_b [v_c x], v_c = R_b_n v + w x l the constraint point's body velocity.
+Eigen::Matrix<double, 2, 3> nonHolonomicMountingJacobian(const NavState& nav, const Eigen::Vector3d& p_b_c_b,
+                                                         const Eigen::Vector3d& w_ib_b, const Eigen::Matrix3d& R_v_b);
 
 // Zero-velocity update: z = 0 - v, H = [0 I 0 ...].
 Measurement zeroVelocityMeasurement(const NavState& nav, double std);

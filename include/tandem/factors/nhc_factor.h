@@ -2,7 +2,8 @@
 // Non-holonomic constraint of a land vehicle at one node (the filter's
 // ekf nhc pseudo-measurement, ekf/gnss_measurement.h): no lateral and no vertical
 // body velocity at the point p_b_c_b where the constraint holds (l; 0 = at the IMU),
-//   v_c = C^T v_eb_n + w x l,  w = (w_raw - b_g) / (1 + s_g),  e = U E v_c  (E = rows y, z),
+//   v_c = C^T v_eb_n + w x l,  w = (w_raw - b_g) / (1 + s_g),  e = U E M v_c  (E = rows y, z;
+//   M = R_v_b, the vehicle frame the constraint holds in; every Jacobian below premultiplied by M),
 //   U^T U = R^-1, R = diag(std_lat^2, std_vert^2) + E [l x] diag(w_var) [l x]^T E^T
 //   de/d[dv, phi] = U E [C^T, C^T [v x]],
 //   de/db_g = U E [l x] diag(1 / (1 + s_g)),  de/ds_g = U E [l x] diag(w / (1 + s_g)).
@@ -23,12 +24,14 @@ namespace tandem::factors {
 struct NhcLever {
   NhcLever(const Eigen::Vector2d& std_m_s, const Eigen::Vector3d& p_b_c_b = Eigen::Vector3d::Zero(),
            const Eigen::Vector3d& w_raw_b = Eigen::Vector3d::Zero(),
-           const Eigen::Vector3d& w_var = Eigen::Vector3d::Zero());
+           const Eigen::Vector3d& w_var = Eigen::Vector3d::Zero(),
+           const Eigen::Matrix3d& R_v_b = Eigen::Matrix3d::Identity());
   // Adds d(U E (w x l))/d[b_g, s_g] = U E [l x] diag(1 / (1 + s_g)), U E [l x] diag(w / (1 + s_g))
   // for the rate compensated with preint::compensateRate(w_raw, s).
   void sensorJacobian(const preint::CompensatedRate& r, Eigen::Matrix<double, 2, preint::kSensorDim>* J) const;
   Eigen::Vector3d lever;
   Eigen::Vector3d w_raw;
+  Eigen::Matrix3d R_v_b;  // body -> the vehicle frame the constraint holds in (the filter's nhc_R_v_b)
   Eigen::Matrix2d sqrt_info;
 };
 

@@ -4,10 +4,10 @@
 //   calibrate:
 //     time_offset: false        # estimate imu.time_offset_s (batch and ekf)
 //     lever_arm: false          # estimate gnss.lever_arm_m (batch and ekf)
-//     mounting: false           # IMU-to-vehicle mounting: not implemented (true is an error)
+//     mounting: false           # estimate ekf.nhc_mounting_rpy_deg (the frame the NHC holds in; ekf only)
 //     time_offset_std_s: 0.2    # prior 1-sigma about imu.time_offset_s
 //     lever_arm_std_m: 1.0      # prior 1-sigma per axis about gnss.lever_arm_m
-//     mounting_std_deg: 5.0     # (for mounting; read and checked, unused)
+//     mounting_std_deg: 5.0     # prior 1-sigma per axis about ekf.nhc_mounting_rpy_deg
 // Each estimate starts from (and its prior is centred on) the config's own value.
 // Errors name the config file and line. The KF-GINS dialect has no such section.
 //
@@ -48,6 +48,10 @@ struct CalibrationEstimates {
   std::optional<Eigen::Vector3d> lever_arm_m, lever_arm_std_m;
   Eigen::Vector3d lever_arm_prior_m = Eigen::Vector3d::Zero();
   double lever_arm_prior_std_m = 0.0;
+  // The IMU's mounting in the vehicle (ekf.nhc_mounting_rpy_deg: ZYX angles of R_v_b) [rad].
+  std::optional<Eigen::Vector3d> mounting_rpy, mounting_rpy_std;
+  Eigen::Vector3d mounting_rpy_prior = Eigen::Vector3d::Zero();
+  double mounting_prior_std = 0.0;
 };
 
 // "measured" or "prior-dominated" for a posterior std against its prior std.

@@ -16,6 +16,7 @@
 //     nhc_std_m_s: 0.1            # its 1-sigma: one for both, or [lateral, vertical]
 //     nhc_rate_hz: 10             # how often it is applied
 //     nhc_lever_arm_m: [0, 0, 0]  # where it holds (e.g. rear axle at the ground), from the IMU, body FRD
+//     nhc_mounting_rpy_deg: [0, 0, 0]  # the IMU's attitude in the vehicle frame it holds in (ZYX of R_v_b)
 //     zupt: false                 # zero-velocity + zero-rate updates while the IMU is static
 //     zupt_rate_hz: 1
 //     zupt_std_m_s: 0.02
@@ -49,6 +50,9 @@ struct EkfConfig {
   bool nhc = false;
   Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);  // lateral, vertical [m/s]
   Eigen::Vector3d nhc_p_b_c_b = Eigen::Vector3d::Zero();      // constraint point from the IMU, body [m]
+  // The IMU's attitude in the vehicle frame the constraint holds in: ZYX angles of R_v_b [rad]
+  // (as the simulator's mounting.rpy_deg).
+  Eigen::Vector3d nhc_mounting_rpy = Eigen::Vector3d::Zero();
   double nhc_rate_hz = 10.0;  // [Hz]
   bool zupt = false;
   double zupt_rate_hz = 1.0;     // [Hz]

@@ -56,6 +56,7 @@ struct SmootherOptions {
   bool nhc = false;
   Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);  // lateral, vertical [m/s]
   Eigen::Vector3d nhc_p_b_c_b = Eigen::Vector3d::Zero();      // constraint point from the IMU, body [m]
+  Eigen::Matrix3d nhc_R_v_b = Eigen::Matrix3d::Identity();    // body -> the vehicle frame it holds in
   double nhc_rate_hz = 10.0;  // [Hz]
 
   // Zero velocity + zero angular rate while the IMU window is static: the filter's
