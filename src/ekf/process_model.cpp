@@ -230,6 +230,32 @@ void backpropagateInformation(const Transition& tr, StateMatrix& Lambda) {
   Lambda.bottomRightCorner<kSensorDim, kSensorDim>() = Z_new;
 }
 
+void backpropagateFactor(const Transition& tr, FactorRows& Nt) {
+  // Nt [Pn Ps; 0 L] = [Nt_n Pn, Nt_n Ps + Nt_s L].
+  const Eigen::Matrix<double, kFactorRows, kNavDim> Nt_n = Nt.leftCols<kNavDim>();
+  Nt.rightCols<kSensorDim>() = timesPs(tr, Nt_n) + Nt.rightCols<kSensorDim>() * tr.lambda.asDiagonal();
+  Nt.leftCols<kNavDim>() = Nt_n.lazyProduct(tr.phi_nn);
+}
+
+void propagateCovarianceFactor(const Transition& tr, const FactorRows& Nt_after, FactorRows& Mt) {
+  // Mt Phi^T + Nt' Q with Phi^T = [Pn^T 0; Ps^T L], Q = [Q_nn 0; 0 diag(q_ss)]: the navigation columns
+  // Mt_n Pn^T + Mt_s Ps^T + Nt'_n Q_nn (Q_nn has the velocity and attitude blocks only), the sensor
+  // columns Mt_s L + Nt'_s diag(q_ss).
+  const Eigen::Matrix<double, kFactorRows, kSensorDim> Mt_s = Mt.rightCols<kSensorDim>();
+  const auto ps = [&](int row, int col) { return tr.phi_ns.block<3, 3>(row, col); };
+  const auto q = [&](int block) { return tr.q_nn.block<3, 3>(block, block); };
+  Eigen::Matrix<double, kFactorRows, kNavDim> nav = Mt.leftCols<kNavDim>().lazyProduct(tr.phi_nn.transpose());
+  nav.middleCols<3>(kVel) += Mt_s.middleCols<3>(kBa - kBg).lazyProduct(ps(kVel, kBa - kBg).transpose()) +
+                             Mt_s.middleCols<3>(kSa - kBg).lazyProduct(ps(kVel, kSa - kBg).transpose()) +
+                             Nt_after.middleCols<3>(kVel).lazyProduct(q(kVel));
+  nav.middleCols<3>(kAtt) += Mt_s.middleCols<3>(0).lazyProduct(ps(kAtt, 0).transpose()) +
+                             Mt_s.middleCols<3>(kSg - kBg).lazyProduct(ps(kAtt, kSg - kBg).transpose()) +
+                             Nt_after.middleCols<3>(kAtt).lazyProduct(q(kAtt));
+  Mt.leftCols<kNavDim>() = nav;
+  Mt.rightCols<kSensorDim>() =
+      Mt_s * tr.lambda.asDiagonal() + Nt_after.rightCols<kSensorDim>() * tr.q_ss.asDiagonal();
+}
+
 StateVector propagateError(const Transition& tr, const StateVector& dx) {
   StateVector out;
   out.head<kNavDim>() = tr.phi_nn * dx.head<kNavDim>() + tr.phi_ns * dx.tail<kSensorDim>();

@@ -20,6 +20,46 @@ SmoothedEpoch smoothedEpoch(const FilterState& nominal, const StateVector& x_s, 
   return out;
 }
 
+// The adjoints at the end of a segment as the rows of an information factor (process_model.h):
+// rows 0..20 with weights w such that Lambda = Nt^T diag(w) Nt, from the pivoted LDLT
+// Lambda = T^T L D L^T T (Nt = |D|^1/2 L^T T, w = sign(D): no square root of a negative
+// round-off pivot is needed), and row 21 lambda^T (weight 0), carried along by the same recursions.
+struct InformationFactor {
+  FactorRows Nt;
+  Eigen::Matrix<double, kFactorRows, 1> w;
+};
+
+InformationFactor informationFactor(const StateMatrix& Lambda, const StateVector& lambda) {
+  const Eigen::LDLT<StateMatrix> ldlt(Lambda);
+  const StateVector d = ldlt.vectorD();
+  StateMatrix L = ldlt.matrixL();
+  L = L * d.cwiseAbs().cwiseSqrt().asDiagonal();
+  const StateMatrix V = ldlt.transpositionsP().transpose() * L;  // Lambda = V diag(sign d) V^T
+  InformationFactor f;
+  f.Nt.topRows<kStateDim>() = V.transpose();
+  f.Nt.row(kStateDim) = lambda.transpose();
+  f.w.head<kStateDim>() = d.cwiseSign();
+  f.w[kStateDim] = 0.0;
+  return f;
+}
+
+// x_s = x + P lambda, P_s = P - P Lambda P from Mt = (P N)^T: P lambda is its last row and
+// P Lambda P = M diag(w) M^T, of which the navigation block and the sensor diagonal.
+SmoothedEpoch smoothedFromFactor(const FilterState& nominal, const StateVector& x,
+                                 const Eigen::Matrix<double, kNavDim, kNavDim>& P_nav,
+                                 const Eigen::Matrix<double, kSensorDim, 1>& sensor_var, const FactorRows& Mt,
+                                 const Eigen::Matrix<double, kFactorRows, 1>& w) {
+  SmoothedEpoch out;
+  out.state = applyCorrection(nominal, StateVector(x + Mt.row(kStateDim).transpose()));
+  const FactorRows WMt = w.asDiagonal() * Mt;
+  const Eigen::Matrix<double, kNavDim, kNavDim> PLP =
+      WMt.leftCols<kNavDim>().transpose().lazyProduct(Mt.leftCols<kNavDim>());
+  out.P_nav = P_nav - 0.5 * (PLP + PLP.transpose());
+  out.sensor_var =
+      sensor_var - WMt.rightCols<kSensorDim>().cwiseProduct(Mt.rightCols<kSensorDim>()).colwise().sum().transpose();
+  return out;
+}
+
 }  // namespace
 
 RtsRecorder::RtsRecorder(const Ekf& ekf, const imu::ImuNoise& noise, bool feedback, const imu::ImuLog* log)
@@ -135,18 +175,20 @@ std::vector<RtsRecorder::SegmentEnd> RtsRecorder::adjointsAtBoundaries(std::size
   return ends;
 }
 
-// Pass 2 for one segment: replay it, the adjoints backwards through it, emit in time order.
+// Pass 2 for one segment: replay it, the information factor backwards through it, then the
+// smoothed epochs forwards from the boundary's covariance, in time order (rts.h).
 bool RtsRecorder::smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& s, const Sink& sink) const {
   const Boundary& b = boundaries_[k];
   const bool has_end = k + 1 < boundaries_.size();
   const std::size_t m = (has_end ? boundaries_[k + 1].step_index : steps_) - b.step_index;
   if (m == 0) return true;
   s.transition.resize(m);
-  s.P.resize(m);
+  s.P_nav.resize(m);
+  s.sensor_var.resize(m);
   s.x.resize(m);
   s.nominal.resize(m);
   s.output.resize(m);
-  s.epochs.resize(m);
+  s.Nt.resize(m);
   // Forward: the filter's own propagation (Ekf::propagate), bit-identical.
   ins::Strapdown mech = b.mech;
   FilterState nominal = b.nominal_post;
@@ -180,34 +222,31 @@ bool RtsRecorder::smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& s
     } else {
       x = propagateError(s.transition[i], x);
     }
-    s.P[i] = P;
+    s.P_nav[i] = P.topLeftCorner<kNavDim, kNavDim>();
+    s.sensor_var[i] = P.diagonal().tail<kSensorDim>();
     s.x[i] = x;
     s.nominal[i] = nominal;
   }
-  // Backward: x_s = x + P lambda, P_s = P - P Lambda P (its navigation block and sensor diagonal).
-  Adjoint a = end.adjoint;
-  for (std::size_t i = m; i-- > 0;) {
-    if (s.output[i]) {
-      if (i + 1 == m && has_end && boundaries_[k + 1].update) {
-        s.epochs[i] = end.at_node;
-      } else {
-        const StateMatrix& Pi = s.P[i];
-        const StateMatrix W = a.Lambda.lazyProduct(Pi);
-        SmoothedEpoch& e = s.epochs[i];
-        e.state = applyCorrection(s.nominal[i], StateVector(s.x[i] + Pi * a.lambda));
-        const Eigen::Matrix<double, kNavDim, kNavDim> PLP = Pi.topRows<kNavDim>().lazyProduct(W.leftCols<kNavDim>());
-        e.P_nav = Pi.topLeftCorner<kNavDim, kNavDim>() - 0.5 * (PLP + PLP.transpose());
-        for (int j = 0; j < kSensorDim; ++j) {
-          e.sensor_var[j] = Pi(kNavDim + j, kNavDim + j) - Pi.row(kNavDim + j).dot(W.col(kNavDim + j));
-        }
-      }
-    }
-    if (i == 0) break;  // the adjoints at the segment's start are pass 1's
-    a.lambda = backpropagateAdjoint(s.transition[i], a.lambda);
-    backpropagateInformation(s.transition[i], a.Lambda);
+  // Backward: the factor of Lambda (and lambda) after every step, N_i = Phi_{i+1}^T N_{i+1}.
+  const InformationFactor f = informationFactor(end.adjoint.Lambda, end.adjoint.lambda);
+  s.Nt[m - 1] = f.Nt;
+  for (std::size_t i = m - 1; i-- > 0;) {
+    s.Nt[i] = s.Nt[i + 1];
+    backpropagateFactor(s.transition[i + 1], s.Nt[i]);
   }
+  FactorRows Nt_start = s.Nt[0];
+  backpropagateFactor(s.transition[0], Nt_start);
+  // Forward: M = P N from the boundary's covariance (Mt = Nt P, P symmetric); emit in time order.
+  FactorRows Mt = Nt_start.lazyProduct(b.P_post);
+  const bool ends_at_update = has_end && boundaries_[k + 1].update;
   for (std::size_t i = 0; i < m; ++i) {
-    if (s.output[i] && !sink(s.epochs[i])) return false;
+    propagateCovarianceFactor(s.transition[i], s.Nt[i], Mt);
+    if (!s.output[i]) continue;
+    if (i + 1 == m && ends_at_update) {
+      if (!sink(end.at_node)) return false;
+    } else if (!sink(smoothedFromFactor(s.nominal[i], s.x[i], s.P_nav[i], s.sensor_var[i], Mt, f.w))) {
+      return false;
+    }
   }
   return true;
 }

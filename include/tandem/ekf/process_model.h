@@ -51,4 +51,16 @@ StateVector propagateError(const Transition& transition, const StateVector& dx);
 StateVector backpropagateAdjoint(const Transition& transition, const StateVector& lambda);
 void backpropagateInformation(const Transition& transition, StateMatrix& Lambda);
 
+// The same recursions on a factor of the information (rts.h): Lambda = N diag(w) N^T with N
+// kStateDim x r, held transposed (Nt = N^T, one row per factor column, kFactorRows rows: an even
+// count, so that the products run on whole SIMD packets). Backwards over one step, N <- Phi^T N
+// (Nt <- Nt Phi). Forwards, the product M = P N of the covariance after a step with the factor
+// there: P' = Phi P Phi^T + Q and N = Phi^T N' give M' = Phi M + Q N' (Mt <- Mt Phi^T + Nt' Q),
+// so P Lambda P = M diag(w) M^T needs neither P nor Lambda inside a segment. Both use the block
+// structure and agree with the dense products to round-off (tested).
+inline constexpr int kFactorRows = kStateDim + 1;
+using FactorRows = Eigen::Matrix<double, kFactorRows, kStateDim>;
+void backpropagateFactor(const Transition& transition, FactorRows& Nt);
+void propagateCovarianceFactor(const Transition& transition, const FactorRows& Nt_after, FactorRows& Mt);
+
 }  // namespace tandem::ekf

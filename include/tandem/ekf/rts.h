@@ -40,6 +40,7 @@
 
 #include "tandem/ekf/ekf.h"
 #include "tandem/ekf/filter_run.h"
+#include "tandem/ekf/process_model.h"
 
 namespace tandem::ekf {
 
@@ -119,11 +120,12 @@ class RtsRecorder : public FilterObserver {
   // One segment's replayed steps (reused from segment to segment).
   struct Scratch {
     std::vector<Transition> transition;
-    std::vector<StateMatrix> P;         // after each step
+    std::vector<Eigen::Matrix<double, kNavDim, kNavDim>> P_nav;  // the filter's, after each step
+    std::vector<Eigen::Matrix<double, kSensorDim, 1>> sensor_var;
     std::vector<StateVector> x;
     std::vector<FilterState> nominal;
     std::vector<char> output;
-    std::vector<SmoothedEpoch> epochs;
+    std::vector<FactorRows> Nt;  // the information factor after each step (process_model.h)
   };
 
   void addBoundary(const Ekf& ekf, bool update);
