@@ -200,7 +200,46 @@ Eigen::Matrix<double, Derived::RowsAtCompileTime, kSensorDim> timesPs(const Tran
   return out;
 }
 
+// Products of the factor rows (kFactorRows x n) with Pn, Ps and Q, column by column as sums of
+// scaled columns (whole SIMD packets, the running sum held in registers), skipping what Pn's
+// position rows [I + F_rr dt, I dt, 0] (docs/ekf.md eq. E1) leave out: the position-attitude block
+// is zero, the position-velocity block diagonal (~1/5 of the multiply-adds).
+using FactorNav = Eigen::Matrix<double, kFactorRows, kNavDim>;
+using FactorColumn = Eigen::Matrix<double, kFactorRows, 1>;
+
+// The first row of the Ps block feeding sensor column c, and the row (velocity or attitude) block.
+int psRowBlock(int c) { return (c < kBa - kBg || (c >= kSg - kBg && c < kSa - kBg)) ? kAtt : kVel; }
+
+// sum += X.col(k0 + i) * w(i) for i < 3.
+template <typename Derived, typename Weights>
+void addThree(FactorColumn& sum, const Eigen::MatrixBase<Derived>& X, int k0, const Weights& w) {
+  for (int i = 0; i < 3; ++i) sum += X.col(k0 + i) * w(i);
+}
+
+// X Phi_nn^T.
+template <typename Derived>
+void timesPhiNnT(const Transition& tr, const Eigen::MatrixBase<Derived>& X, FactorNav& out) {
+  const auto& Pn = tr.phi_nn;
+  for (int j = kPos; j < kPos + 3; ++j) {
+    FactorColumn sum = X.col(kVel + j - kPos) * Pn(j, kVel + j - kPos);
+    addThree(sum, X, kPos, Pn.row(j).template segment<3>(kPos));
+    out.col(j) = sum;
+  }
+  for (int j = kVel; j < kNavDim; ++j) {
+    FactorColumn sum = X.col(0) * Pn(j, 0);
+    for (int k = 1; k < kNavDim; ++k) sum += X.col(k) * Pn(j, k);
+    out.col(j) = sum;
+  }
+}
+
 }  // namespace
+
+void timesPhiNnTranspose(const Transition& tr, const FactorNavRows& X, FactorNavRows& out) { timesPhiNnT(tr, X, out); }
+
+bool hasPhiNnPositionStructure(const Transition& tr) {
+  const auto pv = tr.phi_nn.block<3, 3>(kPos, kVel);
+  return tr.phi_nn.block<3, 3>(kPos, kAtt).isZero(0.0) && (pv - Eigen::Matrix3d(pv.diagonal().asDiagonal())).isZero(0.0);
+}
 
 StateVector backpropagateAdjoint(const Transition& tr, const StateVector& lambda) {
   StateVector out;
@@ -230,30 +269,48 @@ void backpropagateInformation(const Transition& tr, StateMatrix& Lambda) {
   Lambda.bottomRightCorner<kSensorDim, kSensorDim>() = Z_new;
 }
 
-void backpropagateFactor(const Transition& tr, FactorRows& Nt) {
-  // Nt [Pn Ps; 0 L] = [Nt_n Pn, Nt_n Ps + Nt_s L].
-  const Eigen::Matrix<double, kFactorRows, kNavDim> Nt_n = Nt.leftCols<kNavDim>();
-  Nt.rightCols<kSensorDim>() = timesPs(tr, Nt_n) + Nt.rightCols<kSensorDim>() * tr.lambda.asDiagonal();
-  Nt.leftCols<kNavDim>() = Nt_n.lazyProduct(tr.phi_nn);
+void backpropagateFactor(const Transition& tr, const FactorRows& Nt_after, FactorRows& Nt) {
+  // Nt' [Pn Ps; 0 L] = [Nt'_n Pn, Nt'_n Ps + Nt'_s L].
+  const auto& Pn = tr.phi_nn;
+  for (int j = 0; j < kNavDim; ++j) {
+    const int k0 = j < kVel ? 0 : kVel;  // rows of Pn that feed column j (the position rows: see above)
+    FactorColumn sum = Nt_after.col(k0) * Pn(k0, j);
+    for (int k = k0 + 1; k < kNavDim; ++k) sum += Nt_after.col(k) * Pn(k, j);
+    if (j >= kVel && j < kAtt) sum += Nt_after.col(j - kVel) * Pn(j - kVel, j);
+    Nt.col(j) = sum;
+  }
+  for (int c = 0; c < kSensorDim; ++c) {
+    const int r = psRowBlock(c);
+    FactorColumn sum = Nt_after.col(kNavDim + c) * tr.lambda[c];
+    addThree(sum, Nt_after, r, tr.phi_ns.col(c).segment<3>(r));
+    Nt.col(kNavDim + c) = sum;
+  }
 }
 
-void propagateCovarianceFactor(const Transition& tr, const FactorRows& Nt_after, FactorRows& Mt) {
+void propagateCovarianceFactor(const Transition& tr, const FactorRows& Mt, const FactorRows& Nt_after,
+                               FactorRows& Mt_after) {
   // Mt Phi^T + Nt' Q with Phi^T = [Pn^T 0; Ps^T L], Q = [Q_nn 0; 0 diag(q_ss)]: the navigation columns
   // Mt_n Pn^T + Mt_s Ps^T + Nt'_n Q_nn (Q_nn has the velocity and attitude blocks only), the sensor
   // columns Mt_s L + Nt'_s diag(q_ss).
-  const Eigen::Matrix<double, kFactorRows, kSensorDim> Mt_s = Mt.rightCols<kSensorDim>();
-  const auto ps = [&](int row, int col) { return tr.phi_ns.block<3, 3>(row, col); };
-  const auto q = [&](int block) { return tr.q_nn.block<3, 3>(block, block); };
-  Eigen::Matrix<double, kFactorRows, kNavDim> nav = Mt.leftCols<kNavDim>().lazyProduct(tr.phi_nn.transpose());
-  nav.middleCols<3>(kVel) += Mt_s.middleCols<3>(kBa - kBg).lazyProduct(ps(kVel, kBa - kBg).transpose()) +
-                             Mt_s.middleCols<3>(kSa - kBg).lazyProduct(ps(kVel, kSa - kBg).transpose()) +
-                             Nt_after.middleCols<3>(kVel).lazyProduct(q(kVel));
-  nav.middleCols<3>(kAtt) += Mt_s.middleCols<3>(0).lazyProduct(ps(kAtt, 0).transpose()) +
-                             Mt_s.middleCols<3>(kSg - kBg).lazyProduct(ps(kAtt, kSg - kBg).transpose()) +
-                             Nt_after.middleCols<3>(kAtt).lazyProduct(q(kAtt));
-  Mt.leftCols<kNavDim>() = nav;
-  Mt.rightCols<kSensorDim>() =
-      Mt_s * tr.lambda.asDiagonal() + Nt_after.rightCols<kSensorDim>() * tr.q_ss.asDiagonal();
+  const auto& Pn = tr.phi_nn;
+  for (int j = kPos; j < kPos + 3; ++j) {
+    FactorColumn sum = Mt.col(kVel + j - kPos) * Pn(j, kVel + j - kPos);
+    addThree(sum, Mt, kPos, Pn.row(j).segment<3>(kPos));
+    Mt_after.col(j) = sum;
+  }
+  for (int j = kVel; j < kNavDim; ++j) {
+    const int r = j < kAtt ? kVel : kAtt;
+    FactorColumn sum = Mt.col(0) * Pn(j, 0);
+    for (int k = 1; k < kNavDim; ++k) sum += Mt.col(k) * Pn(j, k);
+    // Ps row j: (ba, sa) for velocity rows, (bg, sg) for attitude rows.
+    const int first = r == kVel ? kBa : kBg, second = r == kVel ? kSa : kSg;
+    addThree(sum, Mt, first, tr.phi_ns.row(j).segment<3>(first - kBg));
+    addThree(sum, Mt, second, tr.phi_ns.row(j).segment<3>(second - kBg));
+    addThree(sum, Nt_after, r, tr.q_nn.row(j).segment<3>(r));
+    Mt_after.col(j) = sum;
+  }
+  Mt_after.rightCols<kSensorDim>() =
+      Mt.rightCols<kSensorDim>() * tr.lambda.asDiagonal() + Nt_after.rightCols<kSensorDim>() * tr.q_ss.asDiagonal();
 }
 
 StateVector propagateError(const Transition& tr, const StateVector& dx) {

@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 
+#include "tandem/core/assert.h"
+
 namespace tandem::ekf {
 namespace {
 
@@ -52,9 +54,9 @@ SmoothedEpoch smoothedFromFactor(const FilterState& nominal, const StateVector& 
   SmoothedEpoch out;
   out.state = applyCorrection(nominal, StateVector(x + Mt.row(kStateDim).transpose()));
   const FactorRows WMt = w.asDiagonal() * Mt;
-  const Eigen::Matrix<double, kNavDim, kNavDim> PLP =
-      WMt.leftCols<kNavDim>().transpose().lazyProduct(Mt.leftCols<kNavDim>());
-  out.P_nav = P_nav - 0.5 * (PLP + PLP.transpose());
+  for (int b = 0; b < kNavDim; ++b) {  // the upper triangle, mirrored
+    for (int a = 0; a <= b; ++a) out.P_nav(a, b) = out.P_nav(b, a) = P_nav(a, b) - WMt.col(a).dot(Mt.col(b));
+  }
   out.sensor_var =
       sensor_var - WMt.rightCols<kSensorDim>().cwiseProduct(Mt.rightCols<kSensorDim>()).colwise().sum().transpose();
   return out;
@@ -116,11 +118,12 @@ void RtsRecorder::addStep(const imu::ImuSample& raw) {
 
 void RtsRecorder::onPropagate(const Ekf& ekf, const imu::ImuSample& raw_step) {
   addStep(raw_step);
-  // Phi(e, b) <- Phi_j Phi(e, b).
+  // Phi(e, b) <- Phi_j Phi(e, b): [nn ns] <- phi_nn [nn ns] + [0, phi_ns diag(lambda)], transposed.
   const Transition& tr = ekf.lastTransition();
   TransitionProduct& p = phi_segment_;
-  p.ns = tr.phi_nn.lazyProduct(p.ns) + tr.phi_ns * p.lambda.asDiagonal();
-  p.nn = tr.phi_nn.lazyProduct(Eigen::Matrix<double, kNavDim, kNavDim>(p.nn));
+  const FactorNavRows before = p.nav_t;
+  timesPhiNnTranspose(tr, before, p.nav_t);
+  p.nav_t.middleRows<kSensorDim>(kNavDim) += p.lambda.asDiagonal() * tr.phi_ns.transpose();
   p.lambda = tr.lambda.cwiseProduct(p.lambda);
   if (++steps_in_segment_ >= kCheckpointSteps) addBoundary(ekf, false);
 }
@@ -152,8 +155,7 @@ std::vector<RtsRecorder::SegmentEnd> RtsRecorder::adjointsAtBoundaries(std::size
     if (k + 1 < n) {  // through segment k to its start
       const TransitionProduct& p = boundaries_[k + 1].phi;
       StateMatrix phi = StateMatrix::Zero();
-      phi.topLeftCorner<kNavDim, kNavDim>() = p.nn;
-      phi.topRightCorner<kNavDim, kSensorDim>() = p.ns;
+      phi.topRows<kNavDim>() = p.nav_t.topRows<kStateDim>().transpose();
       phi.bottomRightCorner<kSensorDim, kSensorDim>() = p.lambda.asDiagonal();
       a.lambda = phi.transpose() * a.lambda;
       a.Lambda = symmetric(phi.transpose().lazyProduct(StateMatrix(a.Lambda.lazyProduct(phi))));
@@ -227,24 +229,24 @@ bool RtsRecorder::smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& s
     s.x[i] = x;
     s.nominal[i] = nominal;
   }
+  TANDEM_ASSERT(hasPhiNnPositionStructure(s.transition[0]), "rts: Phi_nn lost the block structure the factor products skip");
   // Backward: the factor of Lambda (and lambda) after every step, N_i = Phi_{i+1}^T N_{i+1}.
   const InformationFactor f = informationFactor(end.adjoint.Lambda, end.adjoint.lambda);
   s.Nt[m - 1] = f.Nt;
-  for (std::size_t i = m - 1; i-- > 0;) {
-    s.Nt[i] = s.Nt[i + 1];
-    backpropagateFactor(s.transition[i + 1], s.Nt[i]);
-  }
-  FactorRows Nt_start = s.Nt[0];
-  backpropagateFactor(s.transition[0], Nt_start);
+  for (std::size_t i = m - 1; i-- > 0;) backpropagateFactor(s.transition[i + 1], s.Nt[i + 1], s.Nt[i]);
+  FactorRows Nt_start;
+  backpropagateFactor(s.transition[0], s.Nt[0], Nt_start);
   // Forward: M = P N from the boundary's covariance (Mt = Nt P, P symmetric); emit in time order.
-  FactorRows Mt = Nt_start.lazyProduct(b.P_post);
+  FactorRows Mt[2];
+  Mt[1].noalias() = Nt_start.lazyProduct(b.P_post);
   const bool ends_at_update = has_end && boundaries_[k + 1].update;
   for (std::size_t i = 0; i < m; ++i) {
-    propagateCovarianceFactor(s.transition[i], s.Nt[i], Mt);
+    const FactorRows& Mt_i = Mt[i % 2];
+    propagateCovarianceFactor(s.transition[i], Mt[(i + 1) % 2], s.Nt[i], Mt[i % 2]);
     if (!s.output[i]) continue;
     if (i + 1 == m && ends_at_update) {
       if (!sink(end.at_node)) return false;
-    } else if (!sink(smoothedFromFactor(s.nominal[i], s.x[i], s.P_nav[i], s.sensor_var[i], Mt, f.w))) {
+    } else if (!sink(smoothedFromFactor(s.nominal[i], s.x[i], s.P_nav[i], s.sensor_var[i], Mt_i, f.w))) {
       return false;
     }
   }

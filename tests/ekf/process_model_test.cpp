@@ -133,6 +133,36 @@ TEST(ProcessModel, BlockBackpropagationEqualsDenseProduct) {
   EXPECT_LT((backpropagateAdjoint(tr, lambda) - phi.transpose() * lambda).norm(), 1e-13);
 }
 
+TEST(ProcessModel, FactorRecursionsEqualDenseProducts) {
+  // The RTS pass's factored recursions (rts.h): Nt Phi, Mt Phi^T + Nt' Q and X Phi_nn^T, with the
+  // block structure they skip (zero position-attitude block, diagonal position-velocity block).
+  const FilterState s = nominalState(47.0);
+  imu::ImuNoise noise;
+  FilterState moving = s;  // moving: the transport-rate terms of F are non-zero
+  moving.nav.v_eb_n = Eigen::Vector3d(12.0, -7.0, 0.4);
+  const Transition tr = discreteTransition(moving.nav, Eigen::Vector3d(0.01, -0.02, 0.3),
+                                           Eigen::Vector3d(0.5, -1.0, -9.8), 0.005, noise);
+  EXPECT_TRUE(hasPhiNnPositionStructure(tr));
+  Transition broken = tr;
+  broken.phi_nn(kPos, kAtt + 1) = 1e-9;
+  EXPECT_FALSE(hasPhiNnPositionStructure(broken));
+  const StateMatrix phi = tr.densePhi();
+  const FactorRows Nt_after = FactorRows::Random();
+  const FactorRows Mt = FactorRows::Random();
+  FactorRows Nt, Mt_after;
+  backpropagateFactor(tr, Nt_after, Nt);
+  const FactorRows Nt_dense = Nt_after * phi;
+  EXPECT_LT((Nt - Nt_dense).norm(), 1e-14 * Nt_dense.norm());
+  propagateCovarianceFactor(tr, Mt, Nt_after, Mt_after);
+  const FactorRows Mt_dense = Mt * phi.transpose() + Nt_after * tr.denseQ();
+  EXPECT_LT((Mt_after - Mt_dense).norm(), 1e-14 * Mt_dense.norm());
+  const FactorNavRows X = FactorNavRows::Random();
+  FactorNavRows XPt;
+  timesPhiNnTranspose(tr, X, XPt);
+  const FactorNavRows XPt_dense = X * tr.phi_nn.transpose();
+  EXPECT_LT((XPt - XPt_dense).norm(), 1e-14 * XPt_dense.norm());
+}
+
 TEST(ProcessModel, GaussMarkovDiscretizationIsExact) {
   // sigma^2 stays constant in steady state: lambda^2 sigma^2 + q = sigma^2.
   imu::ImuNoise noise;

@@ -94,15 +94,16 @@ TEST_P(RtsEquality, MatchesThePerStepRtsAtEveryEpoch) {
               feedback ? "feedback" : "feed-forward", c.nhc ? " + NHC" : "", c.with_log ? ", steps from the log" : "",
               n, worst_pos, worst_vel, worst_att, worst_sensor, worst_cov, moving_pos, moving_cov);
   // Both forms solve with the prior covariance, whose condition number is ~1e12-1e13 while the
-  // vehicle stands (yaw and the biases unobservable): round-off there reaches 1e-3 of the
-  // covariance (the first 60 s); once moving, below 1e-3 (mostly 1e-6).
-  EXPECT_LT(worst_pos, 3e-6);
-  EXPECT_LT(worst_vel, 2e-7);
-  EXPECT_LT(worst_att, 1e-6);
-  EXPECT_LT(worst_sensor, 2e-2);
-  EXPECT_LT(worst_cov, 1e-2);
-  EXPECT_LT(moving_pos, 3e-6);
-  EXPECT_LT(moving_cov, 1e-3);
+  // vehicle stands (yaw and the biases unobservable): round-off there reaches ~1e-7 of the
+  // covariance (the first 60 s); once moving, ~1e-8. (Until the segment product's aliasing was
+  // fixed, 2026-12-21, the differences were 7e-7 m and 3e-3 of the covariance.)
+  EXPECT_LT(worst_pos, 2e-8);
+  EXPECT_LT(worst_vel, 1e-10);
+  EXPECT_LT(worst_att, 1e-12);
+  EXPECT_LT(worst_sensor, 1e-8);
+  EXPECT_LT(worst_cov, 2e-6);
+  EXPECT_LT(moving_pos, 2e-8);
+  EXPECT_LT(moving_cov, 1e-7);
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, RtsEquality,

@@ -58,9 +58,17 @@ void backpropagateInformation(const Transition& transition, StateMatrix& Lambda)
 // there: P' = Phi P Phi^T + Q and N = Phi^T N' give M' = Phi M + Q N' (Mt <- Mt Phi^T + Nt' Q),
 // so P Lambda P = M diag(w) M^T needs neither P nor Lambda inside a segment. Both use the block
 // structure and agree with the dense products to round-off (tested).
+// The products skip the zero position-attitude block of Phi_nn and use that its position-velocity
+// block is diagonal (hasPhiNnPositionStructure, true of every discreteTransition; tested).
 inline constexpr int kFactorRows = kStateDim + 1;
 using FactorRows = Eigen::Matrix<double, kFactorRows, kStateDim>;
-void backpropagateFactor(const Transition& transition, FactorRows& Nt);
-void propagateCovarianceFactor(const Transition& transition, const FactorRows& Nt_after, FactorRows& Mt);
+using FactorNavRows = Eigen::Matrix<double, kFactorRows, kNavDim>;
+bool hasPhiNnPositionStructure(const Transition& transition);
+// out = X Phi_nn^T (the RTS recorder's product of a segment's transitions).
+void timesPhiNnTranspose(const Transition& transition, const FactorNavRows& X, FactorNavRows& out);
+// Nt = Nt_after Phi; Mt_after = Mt Phi^T + Nt_after Q (outputs distinct from the inputs).
+void backpropagateFactor(const Transition& transition, const FactorRows& Nt_after, FactorRows& Nt);
+void propagateCovarianceFactor(const Transition& transition, const FactorRows& Mt, const FactorRows& Nt_after,
+                               FactorRows& Mt_after);
 
 }  // namespace tandem::ekf

@@ -75,10 +75,10 @@ class RtsRecorder : public FilterObserver {
   std::vector<SmoothedEpoch> smooth(std::size_t* failed_nodes = nullptr) const;
 
  private:
-  // Phi(e, b) of a segment: [nn ns; 0 diag(lambda)].
+  // Phi(e, b) of a segment: [nn ns; 0 diag(lambda)], its navigation rows held transposed,
+  // nav_t = [nn ns]^T padded with a zero row to kFactorRows (whole SIMD packets in the products).
   struct TransitionProduct {
-    Eigen::Matrix<double, kNavDim, kNavDim> nn = Eigen::Matrix<double, kNavDim, kNavDim>::Identity();
-    Eigen::Matrix<double, kNavDim, kSensorDim> ns = Eigen::Matrix<double, kNavDim, kSensorDim>::Zero();
+    FactorNavRows nav_t = FactorNavRows::Identity();
     Eigen::Matrix<double, kSensorDim, 1> lambda = Eigen::Matrix<double, kSensorDim, 1>::Ones();
   };
   // Where steps come from: log[first, first + count), each with an output at its
