@@ -9,7 +9,7 @@
 // covariance and estimate after it, the correction fed back, the nominal and the
 // mechanization (with its coning/sculling history), the prior before an update
 // (covariance and estimate), and the product Phi(e, b) of the step transitions of
-// the segment ending there (accumulated from ekf.lastTransition(), ~1.8k
+// the segment ending there (accumulated from ekf.lastTransition(), ~1.5k
 // multiply-adds per step). About 10 kB per update node (two 21x21 covariances,
 // the 9x21 product), as much per checkpoint. The propagation steps are not
 // stored: with the IMU log given, a step that is a whole log sample is a
@@ -29,9 +29,16 @@
 //     each segment by its product Phi(e, b), converted at each update node.
 //  2. Forward over the segments: replay the segment from its boundary (the same
 //     compensation, transition, mechanization and covariance propagation as
-//     Ekf::propagate: bit-identical), then lambda, Lambda backwards through it,
-//     the smoothed epochs buffered (at most kCheckpointSteps) and emitted in time
-//     order. Transient memory: one segment's steps, ~7 kB each (<= 3.6 MB).
+//     Ekf::propagate: bit-identical), then the information backwards through it
+//     as a factor, Lambda = N diag(w) N^T (from one pivoted LDLT of Lambda at the
+//     segment's end, w = +-1; lambda rides along as one more row): N_j = Phi_j^T N_{j+1}
+//     (process_model.h: backpropagateFactor). Then forwards from the boundary's
+//     covariance M = P N, M_{j+1} = Phi M_j + Q N_{j+1} (propagateCovarianceFactor), so
+//     that P_s = P - M diag(w) M^T and x_s = x + (P lambda), the epochs emitted
+//     in time order as they are made. Per step ~3 products of the factor rows
+//     (22 x 21) with the block-sparse Phi instead of Phi^T Lambda Phi and P Lambda P
+//     (four 21x21 products). Transient memory: one segment's steps, ~7 kB each
+//     (<= 3.6 MB).
 // Agrees with the per-step RTS form (the previous implementation, kept in
 // tests/ekf/rts_reference.h) to round-off at every epoch (rts_equality_test).
 #include <cstdint>
