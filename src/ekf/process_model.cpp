@@ -238,7 +238,8 @@ void timesPhiNnTranspose(const Transition& tr, const FactorNavRows& X, FactorNav
 
 bool hasPhiNnPositionStructure(const Transition& tr) {
   const auto pv = tr.phi_nn.block<3, 3>(kPos, kVel);
-  return tr.phi_nn.block<3, 3>(kPos, kAtt).isZero(0.0) && (pv - Eigen::Matrix3d(pv.diagonal().asDiagonal())).isZero(0.0);
+  const Eigen::Matrix3d pv_off_diagonal = pv - Eigen::Matrix3d(pv.diagonal().asDiagonal());
+  return tr.phi_nn.block<3, 3>(kPos, kAtt).isZero(0.0) && pv_off_diagonal.isZero(0.0);
 }
 
 StateVector backpropagateAdjoint(const Transition& tr, const StateVector& lambda) {

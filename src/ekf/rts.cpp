@@ -229,7 +229,8 @@ bool RtsRecorder::smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& s
     s.x[i] = x;
     s.nominal[i] = nominal;
   }
-  TANDEM_ASSERT(hasPhiNnPositionStructure(s.transition[0]), "rts: Phi_nn lost the block structure the factor products skip");
+  TANDEM_ASSERT(hasPhiNnPositionStructure(s.transition[0]),
+                "rts: Phi_nn lost the block structure the factor products skip");
   // Backward: the factor of Lambda (and lambda) after every step, N_i = Phi_{i+1}^T N_{i+1}.
   const InformationFactor f = informationFactor(end.adjoint.Lambda, end.adjoint.lambda);
   s.Nt[m - 1] = f.Nt;
