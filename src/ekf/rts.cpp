@@ -177,13 +177,9 @@ std::vector<RtsRecorder::SegmentEnd> RtsRecorder::adjointsAtBoundaries(std::size
   return ends;
 }
 
-// Pass 2 for one segment: replay it, the information factor backwards through it, then the
-// smoothed epochs forwards from the boundary's covariance, in time order (rts.h).
-bool RtsRecorder::smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& s, const Sink& sink) const {
-  const Boundary& b = boundaries_[k];
-  const bool has_end = k + 1 < boundaries_.size();
-  const std::size_t m = (has_end ? boundaries_[k + 1].step_index : steps_) - b.step_index;
-  if (m == 0) return true;
+// The filter's own propagation over m steps from boundary b (Ekf::propagate), bit-identical: the
+// transitions, the covariance's navigation block and sensor diagonal, the estimates and nominals.
+void RtsRecorder::replaySegment(const Boundary& b, std::size_t m, Scratch& s) const {
   s.transition.resize(m);
   s.P_nav.resize(m);
   s.sensor_var.resize(m);
@@ -191,7 +187,6 @@ bool RtsRecorder::smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& s
   s.nominal.resize(m);
   s.output.resize(m);
   s.Nt.resize(m);
-  // Forward: the filter's own propagation (Ekf::propagate), bit-identical.
   ins::Strapdown mech = b.mech;
   FilterState nominal = b.nominal_post;
   StateMatrix P = b.P_post;
@@ -229,6 +224,16 @@ bool RtsRecorder::smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& s
     s.x[i] = x;
     s.nominal[i] = nominal;
   }
+}
+
+// Pass 2 for one segment: replay it, the information factor backwards through it, then the
+// smoothed epochs forwards from the boundary's covariance, in time order (rts.h).
+bool RtsRecorder::smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& s, const Sink& sink) const {
+  const Boundary& b = boundaries_[k];
+  const bool has_end = k + 1 < boundaries_.size();
+  const std::size_t m = (has_end ? boundaries_[k + 1].step_index : steps_) - b.step_index;
+  if (m == 0) return true;
+  replaySegment(b, m, s);
   TANDEM_ASSERT(hasPhiNnPositionStructure(s.transition[0]),
                 "rts: Phi_nn lost the block structure the factor products skip");
   // Backward: the factor of Lambda (and lambda) after every step, N_i = Phi_{i+1}^T N_{i+1}.

@@ -138,6 +138,7 @@ class RtsRecorder : public FilterObserver {
   void addBoundary(const Ekf& ekf, bool update);
   void addStep(const imu::ImuSample& raw_step);
   std::vector<SegmentEnd> adjointsAtBoundaries(std::size_t* failed_nodes) const;
+  void replaySegment(const Boundary& b, std::size_t m, Scratch& scratch) const;
   bool smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& scratch, const Sink& sink) const;
 
   imu::ImuNoise noise_;
