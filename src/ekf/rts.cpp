@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 
+#include "tandem/core/assert.h"
+
 namespace tandem::ekf {
 namespace {
 
@@ -17,6 +19,46 @@ SmoothedEpoch smoothedEpoch(const FilterState& nominal, const StateVector& x_s, 
   out.state = applyCorrection(nominal, x_s);
   out.P_nav = P_s.topLeftCorner<kNavDim, kNavDim>();
   out.sensor_var = P_s.diagonal().tail<kSensorDim>();
+  return out;
+}
+
+// The adjoints at the end of a segment as the rows of an information factor (process_model.h):
+// rows 0..20 with weights w such that Lambda = Nt^T diag(w) Nt, from the pivoted LDLT
+// Lambda = T^T L D L^T T (Nt = |D|^1/2 L^T T, w = sign(D): no square root of a negative
+// round-off pivot is needed), and row 21 lambda^T (weight 0), carried along by the same recursions.
+struct InformationFactor {
+  FactorRows Nt;
+  Eigen::Matrix<double, kFactorRows, 1> w;
+};
+
+InformationFactor informationFactor(const StateMatrix& Lambda, const StateVector& lambda) {
+  const Eigen::LDLT<StateMatrix> ldlt(Lambda);
+  const StateVector d = ldlt.vectorD();
+  StateMatrix L = ldlt.matrixL();
+  L = L * d.cwiseAbs().cwiseSqrt().asDiagonal();
+  const StateMatrix V = ldlt.transpositionsP().transpose() * L;  // Lambda = V diag(sign d) V^T
+  InformationFactor f;
+  f.Nt.topRows<kStateDim>() = V.transpose();
+  f.Nt.row(kStateDim) = lambda.transpose();
+  f.w.head<kStateDim>() = d.cwiseSign();
+  f.w[kStateDim] = 0.0;
+  return f;
+}
+
+// x_s = x + P lambda, P_s = P - P Lambda P from Mt = (P N)^T: P lambda is its last row and
+// P Lambda P = M diag(w) M^T, of which the navigation block and the sensor diagonal.
+SmoothedEpoch smoothedFromFactor(const FilterState& nominal, const StateVector& x,
+                                 const Eigen::Matrix<double, kNavDim, kNavDim>& P_nav,
+                                 const Eigen::Matrix<double, kSensorDim, 1>& sensor_var, const FactorRows& Mt,
+                                 const Eigen::Matrix<double, kFactorRows, 1>& w) {
+  SmoothedEpoch out;
+  out.state = applyCorrection(nominal, StateVector(x + Mt.row(kStateDim).transpose()));
+  const FactorRows WMt = w.asDiagonal() * Mt;
+  for (int b = 0; b < kNavDim; ++b) {  // the upper triangle, mirrored
+    for (int a = 0; a <= b; ++a) out.P_nav(a, b) = out.P_nav(b, a) = P_nav(a, b) - WMt.col(a).dot(Mt.col(b));
+  }
+  out.sensor_var =
+      sensor_var - WMt.rightCols<kSensorDim>().cwiseProduct(Mt.rightCols<kSensorDim>()).colwise().sum().transpose();
   return out;
 }
 
@@ -76,11 +118,12 @@ void RtsRecorder::addStep(const imu::ImuSample& raw) {
 
 void RtsRecorder::onPropagate(const Ekf& ekf, const imu::ImuSample& raw_step) {
   addStep(raw_step);
-  // Phi(e, b) <- Phi_j Phi(e, b).
+  // Phi(e, b) <- Phi_j Phi(e, b): [nn ns] <- phi_nn [nn ns] + [0, phi_ns diag(lambda)], transposed.
   const Transition& tr = ekf.lastTransition();
   TransitionProduct& p = phi_segment_;
-  p.ns = tr.phi_nn.lazyProduct(p.ns) + tr.phi_ns * p.lambda.asDiagonal();
-  p.nn = tr.phi_nn.lazyProduct(Eigen::Matrix<double, kNavDim, kNavDim>(p.nn));
+  const FactorNavRows before = p.nav_t;
+  timesPhiNnTranspose(tr, before, p.nav_t);
+  p.nav_t.middleRows<kSensorDim>(kNavDim) += p.lambda.asDiagonal() * tr.phi_ns.transpose();
   p.lambda = tr.lambda.cwiseProduct(p.lambda);
   if (++steps_in_segment_ >= kCheckpointSteps) addBoundary(ekf, false);
 }
@@ -112,8 +155,7 @@ std::vector<RtsRecorder::SegmentEnd> RtsRecorder::adjointsAtBoundaries(std::size
     if (k + 1 < n) {  // through segment k to its start
       const TransitionProduct& p = boundaries_[k + 1].phi;
       StateMatrix phi = StateMatrix::Zero();
-      phi.topLeftCorner<kNavDim, kNavDim>() = p.nn;
-      phi.topRightCorner<kNavDim, kSensorDim>() = p.ns;
+      phi.topRows<kNavDim>() = p.nav_t.topRows<kStateDim>().transpose();
       phi.bottomRightCorner<kSensorDim, kSensorDim>() = p.lambda.asDiagonal();
       a.lambda = phi.transpose() * a.lambda;
       a.Lambda = symmetric(phi.transpose().lazyProduct(StateMatrix(a.Lambda.lazyProduct(phi))));
@@ -135,19 +177,16 @@ std::vector<RtsRecorder::SegmentEnd> RtsRecorder::adjointsAtBoundaries(std::size
   return ends;
 }
 
-// Pass 2 for one segment: replay it, the adjoints backwards through it, emit in time order.
-bool RtsRecorder::smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& s, const Sink& sink) const {
-  const Boundary& b = boundaries_[k];
-  const bool has_end = k + 1 < boundaries_.size();
-  const std::size_t m = (has_end ? boundaries_[k + 1].step_index : steps_) - b.step_index;
-  if (m == 0) return true;
+// The filter's own propagation over m steps from boundary b (Ekf::propagate), bit-identical: the
+// transitions, the covariance's navigation block and sensor diagonal, the estimates and nominals.
+void RtsRecorder::replaySegment(const Boundary& b, std::size_t m, Scratch& s) const {
   s.transition.resize(m);
-  s.P.resize(m);
+  s.P_nav.resize(m);
+  s.sensor_var.resize(m);
   s.x.resize(m);
   s.nominal.resize(m);
   s.output.resize(m);
-  s.epochs.resize(m);
-  // Forward: the filter's own propagation (Ekf::propagate), bit-identical.
+  s.Nt.resize(m);
   ins::Strapdown mech = b.mech;
   FilterState nominal = b.nominal_post;
   StateMatrix P = b.P_post;
@@ -180,34 +219,42 @@ bool RtsRecorder::smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& s
     } else {
       x = propagateError(s.transition[i], x);
     }
-    s.P[i] = P;
+    s.P_nav[i] = P.topLeftCorner<kNavDim, kNavDim>();
+    s.sensor_var[i] = P.diagonal().tail<kSensorDim>();
     s.x[i] = x;
     s.nominal[i] = nominal;
   }
-  // Backward: x_s = x + P lambda, P_s = P - P Lambda P (its navigation block and sensor diagonal).
-  Adjoint a = end.adjoint;
-  for (std::size_t i = m; i-- > 0;) {
-    if (s.output[i]) {
-      if (i + 1 == m && has_end && boundaries_[k + 1].update) {
-        s.epochs[i] = end.at_node;
-      } else {
-        const StateMatrix& Pi = s.P[i];
-        const StateMatrix W = a.Lambda.lazyProduct(Pi);
-        SmoothedEpoch& e = s.epochs[i];
-        e.state = applyCorrection(s.nominal[i], StateVector(s.x[i] + Pi * a.lambda));
-        const Eigen::Matrix<double, kNavDim, kNavDim> PLP = Pi.topRows<kNavDim>().lazyProduct(W.leftCols<kNavDim>());
-        e.P_nav = Pi.topLeftCorner<kNavDim, kNavDim>() - 0.5 * (PLP + PLP.transpose());
-        for (int j = 0; j < kSensorDim; ++j) {
-          e.sensor_var[j] = Pi(kNavDim + j, kNavDim + j) - Pi.row(kNavDim + j).dot(W.col(kNavDim + j));
-        }
-      }
-    }
-    if (i == 0) break;  // the adjoints at the segment's start are pass 1's
-    a.lambda = backpropagateAdjoint(s.transition[i], a.lambda);
-    backpropagateInformation(s.transition[i], a.Lambda);
-  }
+}
+
+// Pass 2 for one segment: replay it, the information factor backwards through it, then the
+// smoothed epochs forwards from the boundary's covariance, in time order (rts.h).
+bool RtsRecorder::smoothSegment(std::size_t k, const SegmentEnd& end, Scratch& s, const Sink& sink) const {
+  const Boundary& b = boundaries_[k];
+  const bool has_end = k + 1 < boundaries_.size();
+  const std::size_t m = (has_end ? boundaries_[k + 1].step_index : steps_) - b.step_index;
+  if (m == 0) return true;
+  replaySegment(b, m, s);
+  TANDEM_ASSERT(hasPhiNnPositionStructure(s.transition[0]),
+                "rts: Phi_nn lost the block structure the factor products skip");
+  // Backward: the factor of Lambda (and lambda) after every step, N_i = Phi_{i+1}^T N_{i+1}.
+  const InformationFactor f = informationFactor(end.adjoint.Lambda, end.adjoint.lambda);
+  s.Nt[m - 1] = f.Nt;
+  for (std::size_t i = m - 1; i-- > 0;) backpropagateFactor(s.transition[i + 1], s.Nt[i + 1], s.Nt[i]);
+  FactorRows Nt_start;
+  backpropagateFactor(s.transition[0], s.Nt[0], Nt_start);
+  // Forward: M = P N from the boundary's covariance (Mt = Nt P, P symmetric); emit in time order.
+  FactorRows Mt[2];
+  Mt[1].noalias() = Nt_start.lazyProduct(b.P_post);
+  const bool ends_at_update = has_end && boundaries_[k + 1].update;
   for (std::size_t i = 0; i < m; ++i) {
-    if (s.output[i] && !sink(s.epochs[i])) return false;
+    const FactorRows& Mt_i = Mt[i % 2];
+    propagateCovarianceFactor(s.transition[i], Mt[(i + 1) % 2], s.Nt[i], Mt[i % 2]);
+    if (!s.output[i]) continue;
+    if (i + 1 == m && ends_at_update) {
+      if (!sink(end.at_node)) return false;
+    } else if (!sink(smoothedFromFactor(s.nominal[i], s.x[i], s.P_nav[i], s.sensor_var[i], Mt_i, f.w))) {
+      return false;
+    }
   }
   return true;
 }
