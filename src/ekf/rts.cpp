@@ -66,6 +66,9 @@ SmoothedEpoch smoothedFromFactor(const FilterState& nominal, const StateVector& 
 
 RtsRecorder::RtsRecorder(const Ekf& ekf, const imu::ImuNoise& noise, bool feedback, const imu::ImuLog* log)
     : noise_(noise), feedback_(feedback), log_(log), prior_sensors_(ekf.priorSensors()) {
+  // The recorder smooths the 21 states; a calibrating filter's RTS pass is a second run without
+  // calibration states (docs/ekf.md#calibration-states).
+  TANDEM_ASSERT(ekf.calibrationLayout().dim == 0, "RtsRecorder: the filter has calibration states");
   addBoundary(ekf, false);
 }
 
