@@ -69,10 +69,13 @@ void Preintegration::reintegrate(const SensorVector& sensors) {
 bool Preintegration::needsReintegration(const SensorVector& sensors,
                                         const ReintegrationThresholds& limits) const {
   const SensorVector d = (sensors - sensors_).cwiseAbs();
-  return d.segment<3>(kGyroBias).maxCoeff() > limits.gyro_bias ||
-         d.segment<3>(kAccelBias).maxCoeff() > limits.accel_bias ||
-         d.segment<3>(kGyroScale).maxCoeff() > limits.gyro_scale ||
-         d.segment<3>(kAccelScale).maxCoeff() > limits.accel_scale;
+  const double widen = limits.reference_duration_s > duration_ && duration_ > 0.0
+                           ? limits.reference_duration_s / duration_
+                           : 1.0;
+  return d.segment<3>(kGyroBias).maxCoeff() > widen * limits.gyro_bias ||
+         d.segment<3>(kAccelBias).maxCoeff() > widen * limits.accel_bias ||
+         d.segment<3>(kGyroScale).maxCoeff() > widen * limits.gyro_scale ||
+         d.segment<3>(kAccelScale).maxCoeff() > widen * limits.accel_scale;
 }
 
 void Preintegration::step(const imu::ImuSample& raw) {

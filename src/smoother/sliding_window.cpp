@@ -21,6 +21,13 @@ double cpuNow() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// The graph's options: the window's re-integration limits (options.h).
+SmootherOptions graphOptions(const SmootherOptions& options) {
+  SmootherOptions o = options;
+  o.reintegration.reference_duration_s = options.window_reintegration_reference_s;
+  return o;
+}
+
 NodeEstimate estimateOf(const ChainNode& n, const factors::NodeMatrix& P) {
   NodeEstimate e;
   e.t = n.t;
@@ -40,7 +47,7 @@ class Window {
         lagged_(lagged),
         realtime_(realtime),
         stats_(stats),
-        graph_(options, gnss),
+        graph_(graphOptions(options), gnss),
         mech_rt_(initial.nav),
         mech_lag_(initial.nav) {}
 

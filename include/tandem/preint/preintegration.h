@@ -56,6 +56,13 @@ struct ReintegrationThresholds {
   double accel_bias = 0.1;    // [m/s^2]
   double gyro_scale = 1e-2;   // [-]
   double accel_scale = 1e-2;  // [-]
+  // > 0: the limits hold for an interval of this length [s], and an interval of
+  // T < reference_duration_s gets them widened by reference_duration_s / T. The
+  // second-order terms of the correction grow as (delta T)^2 (rotation,
+  // bias cross terms) or faster (delta^2 T^3 in velocity, T^4 in position), so
+  // their absolute size stays at most that at the limits over the reference
+  // interval. 0: the limits as they are, for any interval.
+  double reference_duration_s = 0.0;
 };
 
 class Preintegration {

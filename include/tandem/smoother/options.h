@@ -118,6 +118,11 @@ struct SmootherOptions {
   // and on the simulated drives the outputs equal those at 1e-6 to 4 digits
   // while the window is 25 % faster (docs/smoother.md, bench_window_profile).
   double window_function_tolerance = 1e-4;
+  // Window only: its re-integration limits hold for 1 s intervals and widen for shorter ones
+  // (preint::ReintegrationThresholds::reference_duration_s; the same second-order error
+  // bound). At 4 Hz GNSS the fixed limits re-integrated ~1.1 IMU factors per node, each
+  // followed by a re-solve of the window. 0: the fixed limits, as the batch.
+  double window_reintegration_reference_s = 1.0;
 };
 
 }  // namespace tandem::smoother
