@@ -40,13 +40,15 @@ void ChainNode::setState(const ekf::FilterState& s) {
   v << s.sensors.gyro_bias, s.sensors.accel_bias, s.sensors.gyro_scale, s.sensors.accel_scale;
 }
 
-ChainGraph::ChainGraph(const SmootherOptions& options, const std::vector<GnssEpoch>& gnss)
+ChainGraph::ChainGraph(const SmootherOptions& options, const std::vector<GnssEpoch>& gnss,
+                       bool cache_evaluations)
     : options_(options),
+      cache_evaluations_(cache_evaluations),
       gnss_(gnss),
       zupt_detector_(options.static_detector),
       zupt_raw_(options.static_detector) {
   ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;  // the CachedCost wrappers (addResidual)
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.enable_fast_removal = true;
@@ -75,7 +77,7 @@ void ChainGraph::addCalibrationBlocks() {
   if (c.lever_arm) {
     lever_prior_ = std::make_unique<factors::EuclideanPrior>(
         options_.p_b_a_b, Eigen::Vector3d::Constant(c.lever_arm_std));
-    problem_->AddResidualBlock(lever_prior_.get(), nullptr, lever_.data());
+    addResidual(lever_prior_.get(), nullptr, lever_.data());
   } else {
     problem_->SetParameterBlockConstant(lever_.data());
   }
@@ -83,7 +85,7 @@ void ChainGraph::addCalibrationBlocks() {
     time_offset_prior_ = std::make_unique<factors::EuclideanPrior>(
         Eigen::VectorXd::Constant(1, c.time_offset_prior),
         Eigen::VectorXd::Constant(1, c.time_offset_std));
-    problem_->AddResidualBlock(time_offset_prior_.get(), nullptr, time_offset_.data());
+    addResidual(time_offset_prior_.get(), nullptr, time_offset_.data());
   } else {
     problem_->SetParameterBlockConstant(time_offset_.data());
   }
@@ -112,11 +114,9 @@ void ChainGraph::addNode(const NodeSpec& spec, const ekf::FilterState& initial,
     const double dt = pre.duration();
     prev.imu = std::make_unique<factors::ImuFactor>(std::move(pre), g);
     prev.process = std::make_unique<factors::SensorProcessFactor>(dt, options_.noise, process_mean_);
-    prev.imu_id = problem_->AddResidualBlock(prev.imu.get(), nullptr, prev.nav.data(), n.nav.data(),
-                                             prev.sensors.data());
+    prev.imu_id = addResidual(prev.imu.get(), nullptr, prev.nav.data(), n.nav.data(), prev.sensors.data());
     prev.interval = interval;
-    prev.process_id = problem_->AddResidualBlock(prev.process.get(), nullptr, prev.sensors.data(),
-                                                 n.sensors.data());
+    prev.process_id = addResidual(prev.process.get(), nullptr, prev.sensors.data(), n.sensors.data());
   }
   if (options_.nhc && nodes_.size() == 1) {
     // The filter's first NHC epoch is one period after the start.
@@ -150,15 +150,14 @@ void ChainGraph::addNhcFactors(ChainNode& prev, ChainNode& n, const IntervalData
     while (next_nhc_ <= piece.t) next_nhc_ = next_nhc_.plusNanoseconds(period_ns);
     if (k + 1 == count) {
       n.nhc = std::make_unique<factors::NonHolonomicFactor>(nhcLever(*interval, k));
-      n.nhc_id = problem_->AddResidualBlock(n.nhc.get(), nullptr, n.nav.data(), n.sensors.data());
+      n.nhc_id = addResidual(n.nhc.get(), nullptr, n.nav.data(), n.sensors.data());
       continue;
     }
     NhcInstant instant;
     instant.pieces = k + 1;
     instant.cost =
         std::make_unique<factors::IntervalNhcFactor>(partial, g_n, w_ie, nhcLever(*interval, k));
-    instant.id = problem_->AddResidualBlock(instant.cost.get(), nullptr, prev.nav.data(),
-                                            prev.sensors.data());
+    instant.id = addResidual(instant.cost.get(), nullptr, prev.nav.data(), prev.sensors.data());
     prev.nhc_between.push_back(std::move(instant));
   }
 }
@@ -194,8 +193,10 @@ void ChainGraph::reintegrateInstants(ChainNode& n, const preint::SensorVector& s
     const std::size_t pieces = nhc_next ? n.nhc_between[a].pieces : n.zupt_between[b].pieces;
     while (done < pieces) partial.integrate(interval.pieces[done++]);
     if (nhc_next) {
+      evaluatorOf(n.nhc_between[a].id).invalidate();
       n.nhc_between[a++].cost->setIncrements(partial);
     } else {
+      evaluatorOf(n.zupt_between[b].id).invalidate();
       n.zupt_between[b++].cost->setIncrements(partial);
     }
   }
@@ -269,14 +270,14 @@ void ChainGraph::activate(GnssFactorState& g, double* nav, double* sensors) {
     if (sensors != nullptr) p.push_back(sensors);
     p.push_back(lever_.data());
     p.push_back(time_offset_.data());
-    g.id = problem_->AddResidualBlock(g.cost.get(), loss, p);
+    g.id = addResidual(g.cost.get(), loss, p);
     g.active = true;
     return;
   }
   if (sensors == nullptr) {
-    g.id = problem_->AddResidualBlock(g.cost.get(), loss, nav);
+    g.id = addResidual(g.cost.get(), loss, nav);
   } else {
-    g.id = problem_->AddResidualBlock(g.cost.get(), loss, nav, sensors);
+    g.id = addResidual(g.cost.get(), loss, nav, sensors);
   }
   g.active = true;
 }
@@ -291,7 +292,7 @@ void ChainGraph::deactivate(GnssFactorState& g) {
 void ChainGraph::addInitialPrior(const ekf::StateMatrix& P0) {
   ChainNode& n = nodes_.front();
   n.prior.reset(factors::LinearPrior::fromCovariance(n.nav.data(), n.sensors.data(), P0));
-  n.prior_id = problem_->AddResidualBlock(n.prior.get(), nullptr, n.nav.data(), n.sensors.data());
+  n.prior_id = addResidual(n.prior.get(), nullptr, n.nav.data(), n.sensors.data());
 }
 
 ceres::Solver::Summary ChainGraph::solve(int max_iterations, double function_tolerance) {
@@ -350,6 +351,7 @@ std::size_t ChainGraph::reintegrateWhereNeeded() {
     const Eigen::Map<const preint::SensorVector> s(n.sensors.data());
     if (n.imu->preintegration().needsReintegration(s, options_.reintegration)) {
       n.imu->reintegrate(s);
+      evaluatorOf(n.imu_id).invalidate();
       reintegrateInstants(n, s);
       ++count;
     }

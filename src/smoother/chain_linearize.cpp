@@ -118,21 +118,21 @@ ChainInformation ChainGraph::linearize() const {
   for (std::size_t k = 0; k < nodes_.size(); ++k) {
     ChainNode& n = const_cast<ChainNode&>(nodes_[k]);  // the blocks are only read
     if (n.prior)
-      accumulate(*n.prior, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}},
+      accumulate(evaluatorOf(n.prior_id), nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}},
                  nav_manifold_, info);
     const auto gnssLoss = [&](const GnssFactorState& g) { return lossOf(g); };
     if (n.nhc)
-      accumulate(*n.nhc, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}}, nav_manifold_,
+      accumulate(evaluatorOf(n.nhc_id), nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}}, nav_manifold_,
                  info);
     for (const NhcInstant& c : n.nhc_between) {
-      accumulate(*c.cost, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}},
+      accumulate(evaluatorOf(c.id), nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}},
                  nav_manifold_, info);
     }
     if (n.zupt)
-      accumulate(*n.zupt, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}}, nav_manifold_,
+      accumulate(evaluatorOf(n.zupt_id), nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}}, nav_manifold_,
                  info);
     for (const ZuptInstant& c : n.zupt_between) {
-      accumulate(*c.cost, nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}},
+      accumulate(evaluatorOf(c.id), nullptr, {{k, n.nav.data(), true}, {k, n.sensors.data(), false}},
                  nav_manifold_, info);
     }
     // With calibration the information is conditional on it (its blocks are evaluated, not linearized).
@@ -140,31 +140,31 @@ ChainInformation ChainGraph::linearize() const {
     double* offset = const_cast<double*>(time_offset_.data());
     const bool cal = calibrating();
     if (n.gnss_position.active && cal) {
-      accumulate(*n.gnss_position.cost, gnssLoss(n.gnss_position),
+      accumulate(evaluatorOf(n.gnss_position.id), gnssLoss(n.gnss_position),
                  {{k, n.nav.data(), true}, {k, lever, false, true}, {k, offset, false, true}},
                  nav_manifold_, info);
     } else if (n.gnss_position.active) {
-      accumulate(*n.gnss_position.cost, gnssLoss(n.gnss_position), {{k, n.nav.data(), true}},
+      accumulate(evaluatorOf(n.gnss_position.id), gnssLoss(n.gnss_position), {{k, n.nav.data(), true}},
                  nav_manifold_, info);
     }
     if (n.gnss_velocity.active && cal) {
-      accumulate(*n.gnss_velocity.cost, gnssLoss(n.gnss_velocity),
+      accumulate(evaluatorOf(n.gnss_velocity.id), gnssLoss(n.gnss_velocity),
                  {{k, n.nav.data(), true},
                   {k, n.sensors.data(), false},
                   {k, lever, false, true},
                   {k, offset, false, true}},
                  nav_manifold_, info);
     } else if (n.gnss_velocity.active) {
-      accumulate(*n.gnss_velocity.cost, gnssLoss(n.gnss_velocity),
+      accumulate(evaluatorOf(n.gnss_velocity.id), gnssLoss(n.gnss_velocity),
                  {{k, n.nav.data(), true}, {k, n.sensors.data(), false}}, nav_manifold_, info);
     }
     if (n.imu && k + 1 < nodes_.size()) {
       ChainNode& next = const_cast<ChainNode&>(nodes_[k + 1]);
       accumulate(
-          *n.imu, nullptr,
+          evaluatorOf(n.imu_id), nullptr,
           {{k, n.nav.data(), true}, {k + 1, next.nav.data(), true}, {k, n.sensors.data(), false}},
           nav_manifold_, info);
-      accumulate(*n.process, nullptr,
+      accumulate(evaluatorOf(n.process_id), nullptr,
                  {{k, n.sensors.data(), false}, {k + 1, next.sensors.data(), false}}, nav_manifold_,
                  info);
     }
@@ -180,35 +180,35 @@ void ChainGraph::marginalizeOldest() {
   ChainInformation info;
   resize(info, 2);
   if (n0.prior)
-    accumulate(*n0.prior, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}},
+    accumulate(evaluatorOf(n0.prior_id), nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}},
                nav_manifold_, info);
   const auto gnssLoss = [&](const GnssFactorState& g) { return lossOf(g); };
   if (n0.nhc)
-    accumulate(*n0.nhc, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}}, nav_manifold_,
+    accumulate(evaluatorOf(n0.nhc_id), nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}}, nav_manifold_,
                info);
   for (const NhcInstant& c : n0.nhc_between) {
-    accumulate(*c.cost, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}},
+    accumulate(evaluatorOf(c.id), nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}},
                nav_manifold_, info);
   }
   if (n0.zupt)
-    accumulate(*n0.zupt, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}}, nav_manifold_,
+    accumulate(evaluatorOf(n0.zupt_id), nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}}, nav_manifold_,
                info);
   for (const ZuptInstant& c : n0.zupt_between) {
-    accumulate(*c.cost, nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}},
+    accumulate(evaluatorOf(c.id), nullptr, {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}},
                nav_manifold_, info);
   }
   if (n0.gnss_position.active) {
-    accumulate(*n0.gnss_position.cost, gnssLoss(n0.gnss_position), {{0, n0.nav.data(), true}},
+    accumulate(evaluatorOf(n0.gnss_position.id), gnssLoss(n0.gnss_position), {{0, n0.nav.data(), true}},
                nav_manifold_, info);
   }
   if (n0.gnss_velocity.active) {
-    accumulate(*n0.gnss_velocity.cost, gnssLoss(n0.gnss_velocity),
+    accumulate(evaluatorOf(n0.gnss_velocity.id), gnssLoss(n0.gnss_velocity),
                {{0, n0.nav.data(), true}, {0, n0.sensors.data(), false}}, nav_manifold_, info);
   }
-  accumulate(*n0.imu, nullptr,
+  accumulate(evaluatorOf(n0.imu_id), nullptr,
              {{0, n0.nav.data(), true}, {1, n1.nav.data(), true}, {0, n0.sensors.data(), false}},
              nav_manifold_, info);
-  accumulate(*n0.process, nullptr, {{0, n0.sensors.data(), false}, {1, n1.sensors.data(), false}},
+  accumulate(evaluatorOf(n0.process_id), nullptr, {{0, n0.sensors.data(), false}, {1, n1.sensors.data(), false}},
              nav_manifold_, info);
   // Schur complement of node 0: H' = H11 - H10 H00^-1 H01, b' = b1 - H10 H00^-1 b0.
   bool ok = true;
@@ -221,8 +221,7 @@ void ChainGraph::marginalizeOldest() {
   if (n1.prior)
     problem_->RemoveResidualBlock(n1.prior_id);  // (never: only the first node carries one)
   n1.prior.reset(factors::LinearPrior::fromInformation(n1.nav.data(), n1.sensors.data(), H, b));
-  n1.prior_id =
-      problem_->AddResidualBlock(n1.prior.get(), nullptr, n1.nav.data(), n1.sensors.data());
+  n1.prior_id = addResidual(n1.prior.get(), nullptr, n1.nav.data(), n1.sensors.data());
   nodes_.pop_front();
 }
 

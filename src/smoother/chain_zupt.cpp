@@ -39,7 +39,7 @@ void ChainGraph::addZuptFactors(ChainNode& prev, ChainNode& n, const IntervalDat
       auto cost = std::make_unique<factors::ZeroMotionFactor>(m);
       if (!passesZuptTest(*cost, n.nav.data(), n.sensors.data())) continue;
       n.zupt = std::move(cost);
-      n.zupt_id = problem_->AddResidualBlock(n.zupt.get(), nullptr, n.nav.data(), n.sensors.data());
+      n.zupt_id = addResidual(n.zupt.get(), nullptr, n.nav.data(), n.sensors.data());
       continue;
     }
     m.w_ie_n = geodesy::earthRateNed(nav_prev.p_llh.x());
@@ -47,7 +47,7 @@ void ChainGraph::addZuptFactors(ChainNode& prev, ChainNode& n, const IntervalDat
     instant.pieces = k + 1;
     instant.cost = std::make_unique<factors::IntervalZeroMotionFactor>(partial, g_n, m);
     if (!passesZuptTest(*instant.cost, prev.nav.data(), prev.sensors.data())) continue;
-    instant.id = problem_->AddResidualBlock(instant.cost.get(), nullptr, prev.nav.data(), prev.sensors.data());
+    instant.id = addResidual(instant.cost.get(), nullptr, prev.nav.data(), prev.sensors.data());
     prev.zupt_between.push_back(std::move(instant));
   }
 }

@@ -47,7 +47,7 @@ class Window {
         lagged_(lagged),
         realtime_(realtime),
         stats_(stats),
-        graph_(graphOptions(options), gnss),
+        graph_(graphOptions(options), gnss, true),
         mech_rt_(initial.nav),
         mech_lag_(initial.nav) {}
 

@@ -37,6 +37,7 @@
 #include "tandem/factors/sensor_process_factor.h"
 #include "tandem/factors/zero_motion_factor.h"
 #include "tandem/ins/static_detector.h"
+#include "tandem/smoother/cached_cost.h"
 #include "tandem/smoother/node_schedule.h"
 #include "tandem/smoother/options.h"
 
@@ -113,7 +114,10 @@ struct ChainInformation {
 
 class ChainGraph {
  public:
-  ChainGraph(const SmootherOptions& options, const std::vector<GnssEpoch>& gnss);
+  // `cache_evaluations`: every factor answers a repeated evaluation at the same
+  // parameters from its last one (cached_cost.h; the window's choice, memory per factor).
+  ChainGraph(const SmootherOptions& options, const std::vector<GnssEpoch>& gnss,
+             bool cache_evaluations = false);
 
   std::size_t size() const { return nodes_.size(); }
   ChainNode& node(std::size_t k) { return nodes_[k]; }
@@ -185,11 +189,22 @@ class ChainGraph {
                                    double scale);
 
   void deactivate(GnssFactorState& g);
+  // Every factor enters the problem through a CachedCost (owned by the problem; the factor by the graph).
+  template <class... Blocks>
+  ceres::ResidualBlockId addResidual(const ceres::CostFunction* cost, ceres::LossFunction* loss,
+                                     Blocks... blocks) {
+    return problem_->AddResidualBlock(new CachedCost(cost, cache_evaluations_), loss, blocks...);
+  }
+  // The evaluator Ceres sees for a residual block: the chain linearization goes through it too.
+  const CachedCost& evaluatorOf(ceres::ResidualBlockId id) const {
+    return static_cast<const CachedCost&>(*problem_->GetCostFunctionForResidualBlock(id));
+  }
   ceres::LossFunction* lossOf(const GnssFactorState& g) const {
     return g.reweighted ? g.scaled_loss.get() : (g.loss ? g.loss.get() : loss_.get());
   }
 
   SmootherOptions options_;
+  bool cache_evaluations_ = false;
   const std::vector<GnssEpoch>& gnss_;
   std::unique_ptr<ceres::Problem> problem_;
   std::unique_ptr<ceres::LossFunction> loss_;
