@@ -140,6 +140,33 @@ TEST(Preintegration, SensorJacobianMatchesReintegration) {
   std::printf("sensor Jacobian vs re-integration: worst relative error %.3g\n", worst);
 }
 
+// The window's limits (reference_duration_s = 1 s) widen by 1 s / T below 1 s and stay as
+// they are at 1 s; without a reference they are fixed.
+TEST(Preintegration, ReintegrationLimitsWidenForIntervalsShorterThanTheReference) {
+  const sim::SimOutput& sim = agileDrive();
+  const imu::ImuNoise noise = imu::noisePreset(imu::ImuGrade::kConsumer);
+  const Preintegration quarter =
+      preintegrate(sim.imu_true, sim.truth, 1700, 1750, SensorVector::Zero(), noise);
+  const Preintegration second =
+      preintegrate(sim.imu_true, sim.truth, 1700, 1900, SensorVector::Zero(), noise);
+  ASSERT_NEAR(quarter.duration(), 0.25, 1e-9);
+  ASSERT_NEAR(second.duration(), 1.0, 1e-9);
+  const ReintegrationThresholds fixed;
+  ReintegrationThresholds widened;
+  widened.reference_duration_s = 1.0;
+  SensorVector moved = SensorVector::Zero();
+  moved[kGyroBias] = 3.0 * fixed.gyro_bias;  // beyond the fixed limit, inside 4x
+  EXPECT_TRUE(quarter.needsReintegration(moved, fixed));
+  EXPECT_FALSE(quarter.needsReintegration(moved, widened));
+  EXPECT_TRUE(second.needsReintegration(moved, widened));
+  moved[kGyroBias] = 5.0 * fixed.gyro_bias;
+  EXPECT_TRUE(quarter.needsReintegration(moved, widened));
+  moved = SensorVector::Zero();
+  moved[kAccelBias + 1] = 3.0 * fixed.accel_bias;
+  EXPECT_TRUE(quarter.needsReintegration(moved, fixed));
+  EXPECT_FALSE(quarter.needsReintegration(moved, widened));
+}
+
 TEST(Preintegration, FirstOrderCorrectionAgreesWithReintegration) {
   const sim::SimOutput& sim = agileDrive();
   const imu::ImuNoise noise = imu::noisePreset(imu::ImuGrade::kConsumer);
