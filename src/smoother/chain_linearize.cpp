@@ -245,20 +245,6 @@ std::vector<NodeMatrix> chainCovariances(const ChainInformation& info, bool* ok)
   return cov;
 }
 
-// W = L^-1 W in place for a lower-triangular L: forward substitution down each
-// column of W (contiguous axpys), where Eigen's triangular solve takes its blocked
-// matrix path (packing) for this fixed size: 46 % of the sweep's time.
-void forwardSubstitute(const NodeMatrix& L, NodeMatrix& W) {
-  for (int j = 0; j < kNodeDim; ++j) {
-    auto w = W.col(j);
-    for (int k = 0; k < kNodeDim; ++k) {
-      w[k] /= L(k, k);
-      const int below = kNodeDim - k - 1;
-      w.tail(below) -= w[k] * L.col(k).tail(below);
-    }
-  }
-}
-
 // One elimination step: D - B^T A^-1 B for a symmetric positive-definite A,
 // through the Cholesky factor of A (W = L^-1 B, D - W^T W). Products of these
 // fixed 21 x 21 blocks are written as lazy (coefficient-wise) products: Eigen's
@@ -267,7 +253,7 @@ NodeMatrix schurStep(const NodeMatrix& D, const NodeMatrix& A, const NodeMatrix&
   const Eigen::LLT<NodeMatrix> llt(0.5 * (A + A.transpose()));
   if (llt.info() != Eigen::Success) return D - B.transpose() * inverseOf(A, ok) * B;
   NodeMatrix W = B;
-  forwardSubstitute(llt.matrixLLT(), W);
+  llt.matrixL().solveInPlace(W);
   NodeMatrix S = D;
   S.noalias() -= W.transpose().lazyProduct(W);
   return 0.5 * (S + S.transpose());
