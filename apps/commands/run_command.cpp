@@ -104,7 +104,8 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
   auto config = io::loadRunConfig(options.config_path);
   if (!config) return fail(1, config.error().message);
   // Every section is checked before any data is read (a typo under smoother: fails -e ekf too).
-  if (auto ekf_config = io::loadEkfConfig(config.value()); !ekf_config) return fail(1, ekf_config.error().message);
+  const auto ekf_config = io::loadEkfConfig(config.value());
+  if (!ekf_config) return fail(1, ekf_config.error().message);
   if (auto smoother_config = io::loadSmootherConfig(config.value()); !smoother_config) {
     return fail(1, smoother_config.error().message);
   }
@@ -179,12 +180,9 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     }
   }
 
-  if (calibrate_config.value().mounting) {
-    auto ekf_config = io::loadEkfConfig(config.value());
-    if (ekf_config && !ekf_config.value().nhc) {
-      out << "note: calibrate.mounting is seen through the non-holonomic constraint only; ekf.nhc is off, so the "
-             "mounting is not estimated\n";
-    }
+  if (calibrate_config.value().mounting && !ekf_config.value().nhc) {
+    out << "note: calibrate.mounting is seen through the non-holonomic constraint only; ekf.nhc is off, so the "
+           "mounting is not estimated\n";
   }
   if (calibrate_config.value().any()) {
     out << "note: calibrate: is estimated by ekf (rts smooths a second run with the ekf's estimates) and batch "

@@ -79,14 +79,21 @@ void Ekf::propagate(const imu::ImuSample& raw) {
   }
 }
 
-void Ekf::averagedRate(Eigen::Vector3d* w, double* window) const {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+double Ekf::recentSum(const std::array<Eigen::Vector3d, kRateRing>& values, double window_s,
+                      Eigen::Vector3d* sum) const {
+  *sum = Eigen::Vector3d::Zero();
   double t = 0.0;
-  for (int i = 0; i < recent_count_ && t < options_.lever_rate_window_s; ++i) {
+  for (int i = 0; i < recent_count_ && t < window_s; ++i) {
     const int k = (recent_head_ - i + kRateRing) % kRateRing;
-    sum += recent_dtheta_[k];
+    *sum += values[k];
     t += recent_dt_[k];
   }
+  return t;
+}
+
+void Ekf::averagedRate(Eigen::Vector3d* w, double* window) const {
+  Eigen::Vector3d sum;
+  const double t = recentSum(recent_dtheta_, options_.lever_rate_window_s, &sum);
   if (t > 0.0) *w = sum / t;
   *window = t;
 }
@@ -105,13 +112,8 @@ void Ekf::leverRate(Eigen::Vector3d* w, Eigen::Vector3d* w_var) const {
 }
 
 Eigen::Vector3d Ekf::accelerationN() const {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  double t = 0.0;
-  for (int i = 0; i < recent_count_ && t < antenna::kAccelerationWindowS; ++i) {
-    const int k = (recent_head_ - i + kRateRing) % kRateRing;
-    sum += recent_dv_[k];
-    t += recent_dt_[k];
-  }
+  Eigen::Vector3d sum;
+  const double t = recentSum(recent_dv_, antenna::kAccelerationWindowS, &sum);
   // No IMU data yet (an epoch at the start): the acceleration is unknown, and the velocity gives
   // no information on the time offset (a_n = 0), rather than the -g of a zero specific force.
   if (!(t > 0.0)) return Eigen::Vector3d::Zero();
@@ -301,7 +303,8 @@ void Ekf::keepCovarianceHealthy() {
 
 bool Ekf::finite() const {
   return isFinite(nominal_) && dx_.allFinite() && P_.diagonal().allFinite() && dc_.allFinite() &&
-         P_cc_.diagonal().allFinite() && std::isfinite(cal_.delta) && cal_.p_b_a_b.allFinite();
+         P_cc_.diagonal().allFinite() && std::isfinite(cal_.delta) && cal_.p_b_a_b.allFinite() &&
+         cal_.R_v_b.allFinite();
 }
 
 FilterState Ekf::estimate() const {

@@ -52,9 +52,18 @@ inline sim::SimOutput calibrationDrive(const CalibrationCase& c) {
   return sim;
 }
 
-// One batch with calibrate on, from (time offset tau0, lever arm lever0). A config's
-// imu.time_offset_s shifts the IMU stamps by tau0; here the GNSS epochs move by -tau0
-// instead (the same IMU time axis, and the start stays at a sample boundary).
+// The GNSS epochs on the IMU time of a run configured with the offset tau0 (a config's
+// imu.time_offset_s shifts the IMU stamps by tau0; here the GNSS epochs move by -tau0 instead,
+// the same IMU time axis).
+inline std::vector<GnssEpoch> gnssOnImuTime(const sim::SimOutput& sim, double tau0) {
+  std::vector<GnssEpoch> gnss = sim.gnss;
+  const std::int64_t tau0_ns = std::llround(tau0 * 1e9);
+  for (GnssEpoch& e : gnss) e.t = e.t.plusNanoseconds(-tau0_ns);
+  return gnss;
+}
+
+// One batch with calibrate on, from (time offset tau0, lever arm lever0), the GNSS epochs on
+// the IMU time (gnssOnImuTime: the start stays at a sample boundary).
 // `estimate` false: the same run with the calibration held at (tau0, lever0) (e.g. the true values);
 // `trajectory`: the IMU-rate estimate (for the bridging).
 inline CalibrationOutcome runCalibration(const sim::SimOutput& sim, const CalibrationCase& c,
@@ -66,9 +75,7 @@ inline CalibrationOutcome runCalibration(const sim::SimOutput& sim, const Calibr
   o.calibrate.lever_arm = estimate;
   o.calibrate.time_offset0 = tau0;
   o.calibrate.time_offset_prior = tau0;
-  std::vector<GnssEpoch> gnss = sim.gnss;
-  const std::int64_t tau0_ns = std::llround(tau0 * 1e9);
-  for (GnssEpoch& e : gnss) e.t = e.t.plusNanoseconds(-tau0_ns);
+  const std::vector<GnssEpoch> gnss = gnssOnImuTime(sim, tau0);
   const auto t0 = std::chrono::steady_clock::now();
   const smoother::BatchResult r =
       smoother::runBatch(sim.imu_measured, gnss, driveStart(sim), initialCovariance(o.noise), o);
@@ -116,9 +123,7 @@ inline FilterCalibrationOutcome runFilterCalibration(const sim::SimOutput& sim, 
   o.calibrate.lever_arm = estimate;
   o.calibrate.time_offset_std = so.calibrate.time_offset_std;
   o.calibrate.lever_arm_std = so.calibrate.lever_arm_std;
-  std::vector<GnssEpoch> gnss = sim.gnss;
-  const std::int64_t tau0_ns = std::llround(tau0 * 1e9);
-  for (GnssEpoch& e : gnss) e.t = e.t.plusNanoseconds(-tau0_ns);
+  const std::vector<GnssEpoch> gnss = gnssOnImuTime(sim, tau0);
   const auto t0 = std::chrono::steady_clock::now();
   ekf::Ekf filter(driveStart(sim), initialCovariance(o.noise), o);
   struct Collect : ekf::FilterObserver {

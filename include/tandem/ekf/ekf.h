@@ -161,6 +161,8 @@ class Ekf {
   std::array<Eigen::Vector3d, kRateRing> recent_dv_{};
   int recent_count_ = 0;
   int recent_head_ = 0;
+  // The sum of the newest ring entries of `values` covering window_s (or all there are); returns their duration.
+  double recentSum(const std::array<Eigen::Vector3d, kRateRing>& values, double window_s, Eigen::Vector3d* sum) const;
   void averagedRate(Eigen::Vector3d* w, double* window) const;
   // The averaged rate for a lever-arm term and its white-noise variance ARW^2 / window.
   void leverRate(Eigen::Vector3d* w, Eigen::Vector3d* w_var) const;
