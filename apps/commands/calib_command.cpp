@@ -32,15 +32,6 @@ struct Loaded {
   io::ReadReport report;
 };
 
-template <typename Sample>
-double medianInterval(const std::vector<Sample>& v) {
-  std::vector<double> dt;
-  for (std::size_t k = 1; k < v.size(); ++k) dt.push_back(secondsBetween(v[k - 1].t, v[k].t));
-  if (dt.empty()) return 0.0;
-  std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
-  return dt[dt.size() / 2];
-}
-
 Result<Loaded> loadOnce(const CalibInput& in, double rate_hz) {
   Loaded out;
   out.rate_hz = rate_hz;
@@ -65,8 +56,8 @@ Result<Loaded> load(const CalibInput& in) {
   if (in.rate_hz) return loadOnce(in, *in.rate_hz);
   auto first = loadOnce(in, kProvisionalRateHz);
   if (!first) return first;
-  const double median = in.format == "rates" ? medianInterval(first.value().rates)
-                                             : medianInterval(first.value().log);
+  const double median = in.format == "rates" ? imu::medianSampleInterval(first.value().rates)
+                                             : imu::medianSampleInterval(first.value().log);
   if (!(median > 0.0)) return fileError(in.file, 0, "cannot find the sampling interval");
   const double rate = 1.0 / median;
   if (std::abs(rate - kProvisionalRateHz) <= 0.01 * kProvisionalRateHz) {

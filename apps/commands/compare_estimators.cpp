@@ -11,7 +11,7 @@
 #include "commands/calibration_outputs.h"
 #include "commands/compare_progress.h"
 #include "tandem/ekf/ekf.h"
-#include "tandem/geodesy/earth.h"
+#include "tandem/eval/gnss_track.h"
 #include "tandem/ins/free_inertial.h"
 #include "commands/smoother_estimators.h"
 
@@ -58,8 +58,7 @@ class Heartbeat {
   bool done_ = false;
 };
 
-// GNSS-only: the antenna track at the IMU epochs from the common start, linear
-// between consecutive GNSS epochs (so a withheld stretch is a straight chord).
+// GNSS-only: the antenna track at the IMU epochs from the common start (eval::GnssChordTrack).
 Result<std::vector<EstimatorOutput>> runGnssOnly(const EstimatorContext& c, const std::vector<std::string>&) {
   const auto t0 = Clock::now();
   const std::vector<GnssEpoch>& gnss = c.inputs.gnss;
@@ -69,22 +68,13 @@ Result<std::vector<EstimatorOutput>> runGnssOnly(const EstimatorContext& c, cons
   traj.name = "gnss";
   traj.at_antenna = true;
   traj.has_attitude = false;
-  traj.has_velocity = std::all_of(gnss.begin(), gnss.end(), [](const GnssEpoch& e) { return e.has_velocity; });
-  const Timestamp start = std::max(c.setup.state.nav.t, gnss.front().t);
-  std::size_t j = 1, chords = 0;
+  eval::GnssChordTrack track(gnss);
+  traj.has_velocity = track.hasVelocity();
+  const Timestamp start = std::max(c.setup.state.nav.t, track.first());
   for (const imu::ImuSample& s : c.inputs.imu) {
-    if (s.t < start || s.t > gnss.back().t) continue;
-    while (gnss[j].t < s.t) ++j;
-    const GnssEpoch& a = gnss[j - 1];
-    const GnssEpoch& b = gnss[j];
-    const double r = secondsBetween(a.t, s.t) / secondsBetween(a.t, b.t);
-    NavState n;
-    n.t = s.t;
-    n.p_llh = geodesy::llhPlusNed(a.p_llh, r * geodesy::nedFromLlhDelta(a.p_llh, b.p_llh));
-    if (traj.has_velocity) n.v_eb_n = (1.0 - r) * a.v_n + r * b.v_n;
-    traj.states.push_back(n);
+    if (s.t >= start && s.t <= track.last()) traj.states.push_back(track.at(s.t));
   }
-  for (std::size_t k = 1; k < gnss.size(); ++k) chords += secondsBetween(gnss[k - 1].t, gnss[k].t) > 1.0 ? 1 : 0;
+  const std::size_t chords = track.gapsOver(1.0);
   for (const GnssEpoch& e : gnss) out.gnss_used.push_back(e.t);
   out.run_time_s = secondsSince(t0);
   out.summary = std::to_string(traj.states.size()) + " epochs from " + std::to_string(gnss.size()) +

@@ -18,7 +18,7 @@ const std::vector<std::string>& estimateColumnNames() {
   return names;
 }
 
-void estimateColumns(const ekf::FilterState& state, const Eigen::Matrix<double, ekf::kNavDim, ekf::kNavDim>& P,
+void estimateColumns(const ins::FullState& state, const Eigen::Matrix<double, ekf::kNavDim, ekf::kNavDim>& P,
                      std::vector<double>& out) {
   out.resize(estimateColumnNames().size());
   for (int i = 0; i < 6; ++i) out[i] = std::sqrt(P(i, i));

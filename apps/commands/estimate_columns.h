@@ -11,7 +11,7 @@ namespace tandem::app {
 const std::vector<std::string>& estimateColumnNames();
 // Fills `out` (resized) for one epoch from the state and the navigation block
 // (position, velocity, attitude) of its covariance.
-void estimateColumns(const ekf::FilterState& state, const Eigen::Matrix<double, ekf::kNavDim, ekf::kNavDim>& P_nav,
+void estimateColumns(const ins::FullState& state, const Eigen::Matrix<double, ekf::kNavDim, ekf::kNavDim>& P_nav,
                      std::vector<double>& out);
 
 }  // namespace tandem::app

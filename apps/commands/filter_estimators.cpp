@@ -85,9 +85,13 @@ Result<FilterSetup> initialFilterState(const io::RunConfig& config, const RunInp
   return start;
 }
 
+// eval keeps its own copy of the layout (it does not depend on imu): the same offsets.
+static_assert(eval::kGyroBias == imu::kGyroBias && eval::kAccelBias == imu::kAccelBias &&
+              eval::kGyroScale == imu::kGyroScale && eval::kAccelScale == imu::kAccelScale);
+
 eval::SensorEstimate sensorEstimate(const ekf::SensorErrors& s, const Eigen::Matrix<double, ekf::kSensorDim, 1>& var) {
   eval::SensorEstimate out;
-  out.value << s.gyro_bias, s.accel_bias, s.gyro_scale, s.accel_scale;
+  out.value = imu::toVector(s);
   out.std = var.cwiseMax(0.0).cwiseSqrt();
   return out;
 }
@@ -100,7 +104,7 @@ class MemoryObserver : public ekf::FilterObserver {
       : out_(out), keep_covariance_(keep_covariance), t0_(t0), t1_(t1), progress_(std::move(progress)) {}
   void onOutput(const ekf::Ekf& ekf) override {
     if (out_ != nullptr) {
-      const ekf::FilterState s = ekf.estimate();
+      const ins::FullState s = ekf.estimate();
       out_->states.push_back(s.nav);
       if (keep_covariance_) {
         const ekf::StateMatrix& P = ekf.covariance();
@@ -133,7 +137,7 @@ class CsvObserver : public ekf::FilterObserver {
       : writer_(writer), innovations_(innovations) {}
   void onOutput(const ekf::Ekf& ekf) override {
     if (writer_ == nullptr) return;
-    const ekf::FilterState s = ekf.estimate();
+    const ins::FullState s = ekf.estimate();
     estimateColumns(s, ekf.covariance().topLeftCorner<ekf::kNavDim, ekf::kNavDim>(), extra_);
     writer_->write(s.nav, extra_);
   }
@@ -220,6 +224,7 @@ Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& in
   options.gate_reopen_after = c.gate_reopen_after;
   options.float_std_factor = c.float_std_factor;
   options.single_std_factor = c.single_std_factor;
+  options.lever_rate_window_s = c.lever_rate_window;
   options.nhc = c.nhc;
   options.nhc_std = c.nhc_std;
   options.nhc_p_b_c_b = c.nhc_p_b_c_b;

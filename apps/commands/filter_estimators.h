@@ -20,7 +20,7 @@ namespace tandem::app {
 
 // The filter's start and options, as the config (and the alignment) give them.
 struct FilterSetup {
-  ekf::FilterState state;
+  ins::FullState state;
   ekf::StateMatrix P;
   ekf::EkfOptions options;
   std::string how;  // how the initial state was obtained

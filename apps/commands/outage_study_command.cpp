@@ -7,12 +7,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <ostream>
-#include <thread>
 
 #include "commands/compare_progress.h"
 #include "commands/outage_merge.h"
 #include "commands/outage_shard_files.h"
 #include "commands/outage_study_outputs.h"
+#include "tandem/core/parallel_for.h"
 
 namespace tandem::app {
 namespace {
@@ -63,20 +63,12 @@ Result<StudyResult> runOutageStudy(const CompareCase& base, const eval::Referenc
   const std::size_t n_est = estimators.size();
   study.results.resize(todo.size() * n_est);
   std::vector<Status> status(todo.size(), Ok{});
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> done{0};
   Progress bar(progress, "tandem outage: placements", 1.0, 5.0);
-  const auto worker = [&]() {
-    for (std::size_t j = next++; j < todo.size(); j = next++) {
-      status[j] = runPlacement(base, reference, estimators, study.placements[todo[j]], &study.results[j * n_est]);
-      bar.update(static_cast<double>(++done) / static_cast<double>(todo.size()));
-    }
-  };
-  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(todo.size())));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  parallelFor(todo.size(), options.threads, [&](std::size_t j) {
+    status[j] = runPlacement(base, reference, estimators, study.placements[todo[j]], &study.results[j * n_est]);
+    bar.update(static_cast<double>(++done) / static_cast<double>(todo.size()));
+  });
   for (std::size_t j = 0; j < status.size(); ++j) {
     if (!status[j]) {
       char at[64];

@@ -45,7 +45,7 @@ void keepFreedMemory() {
 
 // A sink that writes the filter's CSV columns.
 smoother::OutputSink csvSink(io::TrajectoryWriter& writer, std::vector<double>& extra) {
-  return [&writer, &extra](const ekf::FilterState& s, const ekf::StateMatrix& P) {
+  return [&writer, &extra](const ins::FullState& s, const ekf::StateMatrix& P) {
     estimateColumns(s, P.topLeftCorner<ekf::kNavDim, ekf::kNavDim>(), extra);
     writer.write(s.nav, extra);
   };
@@ -53,13 +53,12 @@ smoother::OutputSink csvSink(io::TrajectoryWriter& writer, std::vector<double>& 
 
 // A sink that keeps the trajectory in memory.
 smoother::OutputSink memorySink(eval::EstimatedTrajectory& t, bool keep_covariance) {
-  return [&t, keep_covariance](const ekf::FilterState& s, const ekf::StateMatrix& P) {
+  return [&t, keep_covariance](const ins::FullState& s, const ekf::StateMatrix& P) {
     t.states.push_back(s.nav);
     if (!keep_covariance) return;
     t.covariance.push_back(P.topLeftCorner<ekf::kNavDim, ekf::kNavDim>());
     eval::SensorEstimate e;
-    e.value << s.sensors.gyro_bias, s.sensors.accel_bias, s.sensors.gyro_scale,
-        s.sensors.accel_scale;
+    e.value = imu::toVector(s.sensors);
     e.std = P.diagonal().tail<ekf::kSensorDim>().cwiseMax(0.0).cwiseSqrt();
     t.sensors.push_back(e);
   };
@@ -117,23 +116,7 @@ Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
                                                   const FilterSetup& setup) {
   const io::SmootherConfig& sc = config.smoother;
   smoother::SmootherOptions o;
-  o.noise = setup.options.noise;
-  o.p_b_a_b = setup.options.p_b_a_b;
-  o.use_velocity = setup.options.use_velocity;
-  o.nhc = setup.options.nhc;
-  o.nhc_std = setup.options.nhc_std;
-  o.nhc_p_b_c_b = setup.options.nhc_p_b_c_b;
-  o.nhc_R_v_b = setup.options.nhc_R_v_b;
-  o.nhc_rate_hz = setup.options.nhc_rate_hz;
-  o.zupt = setup.options.zupt;
-  o.zupt_rate_hz = setup.options.zupt_rate_hz;
-  o.zupt_std = setup.options.zupt_std;
-  o.zaru_std = setup.options.zaru_std;
-  o.static_detector = setup.options.static_detector;
-  o.zupt_gate_probability = setup.options.gate_probability;
-  o.float_std_factor = sc.float_std_factor;
-  o.single_std_factor = sc.single_std_factor;
-  o.lever_rate_window_s = sc.lever_rate_window_s;
+  static_cast<ins::MeasurementOptions&>(o) = setup.options;  // the filter's measurement model, read once
   o.outage_node_spacing_s = sc.outage_node_spacing_s;
   o.loss = sc.robust_loss == "cauchy" ? smoother::RobustLoss::kCauchy
            : sc.robust_loss == "none" ? smoother::RobustLoss::kNone
@@ -142,7 +125,6 @@ Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
   o.chi2_probability = sc.chi2_probability;
   o.outlier_action = sc.outlier_action == "reweight" ? smoother::OutlierAction::kReweight
                                                      : smoother::OutlierAction::kDrop;
-  o.gate_reopen_after = setup.options.gate_reopen_after;
   o.max_iterations = sc.max_iterations;
   o.function_tolerance = sc.function_tolerance;
   o.num_threads = sc.num_threads;
@@ -193,7 +175,7 @@ Status runSmootherEstimators(const io::RunConfig& config, const RunInputs& input
       if (!w) return w.error();
       rt.emplace(std::move(w).value());
     }
-    const smoother::OutputSink none = [](const ekf::FilterState&, const ekf::StateMatrix&) {};
+    const smoother::OutputSink none = [](const ins::FullState&, const ekf::StateMatrix&) {};
     const smoother::WindowStats st =
         smoother::runWindow(inputs.imu, inputs.gnss, start.state, start.P, withoutCalibration(o),
                             lag ? csvSink(*lag, extra) : none, rt ? csvSink(*rt, extra) : none);

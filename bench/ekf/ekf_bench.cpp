@@ -35,7 +35,7 @@ void BM_FilterInMemory(benchmark::State& state) {
   ekf::EkfOptions opt;
   opt.noise = imu::noisePreset(imu::ImuGrade::kAutomotive);
   opt.p_b_a_b = Eigen::Vector3d(1.72, 0.30, -1.49);
-  ekf::FilterState start;
+  ins::FullState start;
   start.nav = o.truth.front();
   for (auto _ : state) {
     ekf::Ekf filter(start, initialP(opt.noise), opt);

@@ -35,7 +35,7 @@ ekf::EkfOptions options() {
 
 ekf::Ekf startFilter() {
   const ekf::EkfOptions opt = options();
-  ekf::FilterState start;
+  ins::FullState start;
   start.nav = drive().truth.front();
   return ekf::Ekf(start,
                   ekf::initialCovariance(Eigen::Vector3d::Constant(0.1), Eigen::Vector3d::Constant(0.1),

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
       tandem::testing::initialCovariance(so.noise), so);
   const auto t1 = std::chrono::steady_clock::now();
   std::size_t rows = 0;
-  smoother::emitBatchOutput(r, [&](const ekf::FilterState&, const ekf::StateMatrix&) { ++rows; });
+  smoother::emitBatchOutput(r, [&](const ins::FullState&, const ekf::StateMatrix&) { ++rows; });
   const auto t2 = std::chrono::steady_clock::now();
   const auto& st = r.stats;
   std::printf(

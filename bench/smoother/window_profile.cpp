@@ -43,8 +43,8 @@ int main(int argc, char** argv) {
     const smoother::WindowStats run = smoother::runWindow(
         sim.value().imu_measured, sim.value().gnss, tandem::testing::driveStart(sim.value()),
         tandem::testing::initialCovariance(so.noise), so,
-        [&](const ekf::FilterState& s, const ekf::StateMatrix&) { lag.push_back(s.nav); },
-        [&](const ekf::FilterState& s, const ekf::StateMatrix&) { rt.push_back(s.nav); });
+        [&](const ins::FullState& s, const ekf::StateMatrix&) { lag.push_back(s.nav); },
+        [&](const ins::FullState& s, const ekf::StateMatrix&) { rt.push_back(s.nav); });
     per_node_ms.push_back(1e3 * run.total_s / run.nodes);
     if (r == 0 || run.total_s < st.total_s) {
       st = run;

@@ -29,7 +29,7 @@ bool testInnovation(const MeasVector& y, const HMatrix& H, const PHtMatrix& PHt,
 
 }  // namespace
 
-Ekf::Ekf(const FilterState& initial, const StateMatrix& P0, const EkfOptions& options)
+Ekf::Ekf(const FullState& initial, const StateMatrix& P0, const EkfOptions& options)
     : options_(options),
       mech_(initial.nav),
       nominal_(initial),
@@ -98,12 +98,6 @@ void Ekf::averagedRate(Eigen::Vector3d* w, double* window) const {
   *window = t;
 }
 
-double Ekf::stdScale(int quality) const {
-  if (quality == 2) return options_.float_std_factor;
-  if (quality >= 3) return options_.single_std_factor;
-  return 1.0;  // 1 = fix, 0 = not given
-}
-
 void Ekf::leverRate(Eigen::Vector3d* w, Eigen::Vector3d* w_var) const {
   *w = w_ib_b_;
   double window = 0.0;
@@ -140,7 +134,7 @@ UpdateResult Ekf::updateGnss(const GnssEpoch& epoch) {
     if (options_.use_velocity && epoch.has_velocity) cal.a_n = accelerationN();
   }
   const Measurement m = gnssMeasurement(nominal_.nav, w_lever, cal_.p_b_a_b, epoch, options_.use_velocity,
-                                        stdScale(epoch.quality), w_var, layout_.dim > 0 ? &cal : nullptr);
+                                        options_.qualityStdScale(epoch.quality), w_var, layout_.dim > 0 ? &cal : nullptr);
   UpdateResult result = applyMeasurement(m, true);
   if (result.accepted) {
     ++stats_.updates;
@@ -172,7 +166,7 @@ UpdateResult Ekf::updateNonHolonomic() {
 UpdateResult Ekf::updateStatic() {
   // Zero velocity and zero rate as ONE 6-dim update: one result, one correction and one covariance for
   // the RTS pass to record.
-  const double zaru_std = zeroRateStd(options_.zaru_std, options_.noise, detector_.windowDuration());
+  const double zaru_std = ins::zeroRateStd(options_.zaru_std, options_.noise, detector_.windowDuration());
   const Measurement m = staticMeasurement(nominal_.nav, detector_.meanRate(), options_.zupt_std, zaru_std);
   const UpdateResult r = applyMeasurement(m, false);
   if (r.accepted) {
@@ -307,7 +301,7 @@ bool Ekf::finite() const {
          cal_.R_v_b.allFinite();
 }
 
-FilterState Ekf::estimate() const {
+FullState Ekf::estimate() const {
   if (options_.mode == EkfOptions::Mode::kFeedback) return nominal_;
   return applyCorrection(nominal_, dx_);
 }

@@ -48,10 +48,10 @@ FilterRunSummary runFilter(const imu::ImuLog& log, const std::vector<GnssEpoch>&
   // one (Ekf::gnssEventTime; re-read after every update as the estimate moves).
   const auto at = [&](const GnssEpoch& e) { return ekf.gnssEventTime(e); };
   if (next != gnss.end() && at(*next) == t0 && !update(*next++)) return finish();
-  const std::int64_t nhc_period_ns =
-      ekf.options().nhc ? std::llround(1e9 / ekf.options().nhc_rate_hz) : 0;
-  Timestamp next_nhc = t0.plusNanoseconds(nhc_period_ns);
-  std::optional<ins::StaticUpdateClock> zupt_clock;  // the smoother's ChainGraph keeps the same clock
+  // The smoother's ChainGraph keeps the same two clocks.
+  std::optional<ins::NhcUpdateClock> nhc_clock;
+  if (ekf.options().nhc) nhc_clock.emplace(ekf.options().nhc_rate_hz, t0);
+  std::optional<ins::StaticUpdateClock> zupt_clock;
   if (ekf.options().zupt) zupt_clock.emplace(ekf.options().zupt_rate_hz, t0);
 
   for (; index < log.size(); ++index) {
@@ -81,12 +81,11 @@ FilterRunSummary runFilter(const imu::ImuLog& log, const std::vector<GnssEpoch>&
       if (broken("ZUPT/ZARU update")) return finish();
       observer.onUpdate(ekf, r);
     }
-    if (nhc_period_ns > 0 && ekf.time() >= next_nhc) {
+    if (nhc_clock && nhc_clock->due(ekf.time())) {
       observer.onBeforeUpdate(ekf);
       const UpdateResult r = ekf.updateNonHolonomic();
       if (broken("NHC update")) return finish();
       observer.onUpdate(ekf, r);
-      while (next_nhc <= ekf.time()) next_nhc = next_nhc.plusNanoseconds(nhc_period_ns);
     }
     ++summary.outputs;
     observer.onOutput(ekf);

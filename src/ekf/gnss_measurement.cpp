@@ -144,9 +144,4 @@ Measurement staticMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b
   return m;
 }
 
-double zeroRateStd(double configured, const imu::ImuNoise& noise, double window_s) {
-  if (configured > 0.0) return configured;
-  return noise.arw.maxCoeff() / std::sqrt(std::max(window_s, 1e-3));
-}
-
 }  // namespace tandem::ekf

@@ -5,6 +5,7 @@
 
 #include "tandem/core/rotation.h"
 #include "tandem/geodesy/earth.h"
+#include "tandem/geodesy/gravity.h"
 
 namespace tandem::ekf {
 namespace {
@@ -74,14 +75,12 @@ NavRows navRows(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b) {
   const Vec3 w_en(v.y() / rn, -v.x() / rm, -v.y() * t / rn);
   const Vec3 f_n = C * f_ib_b;
   const RateJacobians j = rateJacobians(nav, e);
-  // Somigliana normal gravity (NIMA TR8350.2 eq. 4-1) for the gradients in F:
-  // g = g_e (1 + k sin^2 L) / sqrt(1 - e^2 sin^2 L), dg/dh ~ -2g/R, dg_N/dh ~ -8.08e-9 sin 2L.
-  constexpr double kSomiglianaK = 0.00193185265241;
-  const double sin_sq = e.s * e.s;
+  // Somigliana normal gravity for the gradients in F (geodesy::somiglianaGravity):
+  // dg/dh ~ -2g/R, dg_N/dh ~ -8.08e-9 sin 2L.
   const double sin_2lat = 2.0 * e.s * e.c;
-  const double w_sq = 1.0 - geodesy::kWgs84E2 * sin_sq;
-  const double g = 9.7803253359 * (1.0 + kSomiglianaK * sin_sq) / std::sqrt(w_sq);
-  const double dg_dlat = g * sin_2lat * (kSomiglianaK / (1.0 + kSomiglianaK * sin_sq) + 0.5 * geodesy::kWgs84E2 / w_sq);
+  const geodesy::SomiglianaGravity somigliana = geodesy::somiglianaGravity(e.s, e.c);
+  const double g = somigliana.g;
+  const double dg_dlat = somigliana.dg_dlat;
   const geodesy::Radii r{e.r_meridian, e.r_prime_vertical};
 
   NavRows F;

@@ -14,7 +14,7 @@ bool sameSample(const imu::ImuSample& a, const imu::ImuSample& b) {
 
 StateMatrix symmetric(const StateMatrix& M) { return 0.5 * (M + M.transpose()); }
 
-SmoothedEpoch smoothedEpoch(const FilterState& nominal, const StateVector& x_s, const StateMatrix& P_s) {
+SmoothedEpoch smoothedEpoch(const FullState& nominal, const StateVector& x_s, const StateMatrix& P_s) {
   SmoothedEpoch out;
   out.state = applyCorrection(nominal, x_s);
   out.P_nav = P_s.topLeftCorner<kNavDim, kNavDim>();
@@ -47,7 +47,7 @@ InformationFactor informationFactor(const StateMatrix& Lambda, const StateVector
 
 // x_s = x + P lambda, P_s = P - P Lambda P from Mt = (P N)^T: P lambda is its last row and
 // P Lambda P = M diag(w) M^T, of which the navigation block and the sensor diagonal.
-SmoothedEpoch smoothedFromFactor(const FilterState& nominal, const StateVector& x,
+SmoothedEpoch smoothedFromFactor(const FullState& nominal, const StateVector& x,
                                  const Eigen::Matrix<double, kNavDim, kNavDim>& P_nav,
                                  const Eigen::Matrix<double, kSensorDim, 1>& sensor_var, const FactorRows& Mt,
                                  const Eigen::Matrix<double, kFactorRows, 1>& w) {
@@ -191,7 +191,7 @@ void RtsRecorder::replaySegment(const Boundary& b, std::size_t m, Scratch& s) co
   s.output.resize(m);
   s.Nt.resize(m);
   ins::Strapdown mech = b.mech;
-  FilterState nominal = b.nominal_post;
+  FullState nominal = b.nominal_post;
   StateMatrix P = b.P_post;
   StateVector x = b.x_post - b.correction;
   std::size_t run = b.run, offset = b.offset;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "tandem/core/units.h"
+#include "tandem/geodesy/earth.h"
 
 namespace tandem::geodesy {
 
@@ -11,6 +12,16 @@ Eigen::Vector3d normalGravityNed(double lat, double h) {
   double gamma_north = 0.0, gamma_up = 0.0;
   GeographicLib::NormalGravity::WGS84().Gravity(units::radToDeg(lat), h, gamma_north, gamma_up);
   return Eigen::Vector3d(gamma_north, 0.0, -gamma_up);
+}
+
+SomiglianaGravity somiglianaGravity(double sin_lat, double cos_lat) {
+  const double sin_sq = sin_lat * sin_lat;
+  const double sin_2lat = 2.0 * sin_lat * cos_lat;
+  const double w_sq = 1.0 - kWgs84E2 * sin_sq;
+  SomiglianaGravity out;
+  out.g = kSomiglianaGe * (1.0 + kSomiglianaK * sin_sq) / std::sqrt(w_sq);
+  out.dg_dlat = out.g * sin_2lat * (kSomiglianaK / (1.0 + kSomiglianaK * sin_sq) + 0.5 * kWgs84E2 / w_sq);
+  return out;
 }
 
 void GravityField::anchorAt(double lat, double h) {

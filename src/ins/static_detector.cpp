@@ -54,4 +54,15 @@ bool StaticUpdateClock::due(Timestamp t, bool is_static) {
   return true;
 }
 
+NhcUpdateClock::NhcUpdateClock(double rate_hz, Timestamp t0) : period_ns_(std::llround(1e9 / rate_hz)) {
+  TANDEM_ASSERT(rate_hz > 0.0, "NhcUpdateClock: the rate must be positive");
+  next_ = t0.plusNanoseconds(period_ns_);
+}
+
+bool NhcUpdateClock::due(Timestamp t) {
+  if (t < next_) return false;
+  while (next_ <= t) next_ = next_.plusNanoseconds(period_ns_);
+  return true;
+}
+
 }  // namespace tandem::ins

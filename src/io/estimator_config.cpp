@@ -9,7 +9,7 @@ namespace tandem::io::detail {
 void parseEkfSection(const YAML::Node& ekf, YamlFields& f, EkfConfig& out) {
   const std::string s = "ekf";
   f.checkMap(ekf, s,
-             {"mode", "gate_probability", "gate_reopen_after", "float_std_factor", "single_std_factor",
+             {"mode", "gate_probability", "gate_reopen_after", "float_std_factor", "single_std_factor", "lever_rate_window_s",
               "align_min_speed_m_s", "align_static_speed_m_s", "align_max_static_s", "gyrocompass", "gsf_models", "gsf_yaw_std_deg", "nhc",
               "nhc_std_m_s", "nhc_rate_hz", "nhc_lever_arm_m", "nhc_mounting_rpy_deg", "zupt", "zupt_rate_hz", "zupt_std_m_s", "zaru_std_deg_s",
               "static_window_s", "static_gyro_std_deg_s", "static_accel_std_m_s2", "static_max_rate_deg_s"});
@@ -22,6 +22,8 @@ void parseEkfSection(const YAML::Node& ekf, YamlFields& f, EkfConfig& out) {
            out.float_std_factor);
   f.number(ekf, s, "single_std_factor", 1.0, Sign::kPositive, Need::kOptional,
            out.single_std_factor);
+  f.number(ekf, s, "lever_rate_window_s", 1.0, Sign::kNonNegative, Need::kOptional,
+           out.lever_rate_window);
   f.number(ekf, s, "align_min_speed_m_s", 1.0, Sign::kPositive, Need::kOptional,
            out.align_min_speed);
   f.number(ekf, s, "align_static_speed_m_s", 1.0, Sign::kPositive, Need::kOptional,
@@ -76,6 +78,7 @@ void emitEkfSection(YAML::Emitter& out, const EkfConfig& c) {
   e.number("gate_reopen_after", c.gate_reopen_after, d.gate_reopen_after);
   e.number("float_std_factor", c.float_std_factor, d.float_std_factor);
   e.number("single_std_factor", c.single_std_factor, d.single_std_factor);
+  e.number("lever_rate_window_s", c.lever_rate_window, d.lever_rate_window);
   e.number("align_min_speed_m_s", c.align_min_speed, d.align_min_speed);
   e.number("align_static_speed_m_s", c.align_static_speed, d.align_static_speed);
   e.number("align_max_static_s", c.align_max_static, d.align_max_static);

@@ -25,11 +25,21 @@ bool wholeNumber(YamlFields& f, const YAML::Node& section, const char* key, doub
 
 void parseSmootherSection(const YAML::Node& sm, YamlFields& f, SmootherConfig& out) {
   const std::string s = "smoother";
+  // Keys of the shared measurement model that had a smoother twin: one value for every estimator.
+  if (sm.IsMap()) {
+    for (const char* moved : {"float_std_factor", "single_std_factor", "lever_rate_window_s"}) {
+      if (sm[moved]) {
+        f.fail(sm[moved], std::string("smoother.") + moved +
+                              " is the measurement model every estimator shares: set ekf." + moved + " instead");
+        return;
+      }
+    }
+  }
   f.checkMap(sm, s,
              {"window_s", "window_max_iterations", "window_function_tolerance",
               "outage_node_spacing_s", "robust_loss", "loss_scale", "chi2_probability",
               "outlier_action", "max_iterations", "function_tolerance", "covariance", "initializer",
-              "float_std_factor", "single_std_factor", "lever_rate_window_s", "num_threads"});
+              "num_threads"});
   f.number(sm, s, "window_s", 1.0, Sign::kPositive, Need::kOptional, out.window_s);
   wholeNumber(f, sm, "window_max_iterations", 1.0, out.window_max_iterations);
   f.number(sm, s, "window_function_tolerance", 1.0, Sign::kPositive, Need::kOptional,
@@ -46,11 +56,6 @@ void parseSmootherSection(const YAML::Node& sm, YamlFields& f, SmootherConfig& o
            out.function_tolerance);
   f.choice(sm, s, "covariance", {"chain", "ceres", "none"}, out.covariance);
   f.choice(sm, s, "initializer", {"filter", "dead_reckoning"}, out.initializer);
-  f.number(sm, s, "float_std_factor", 1.0, Sign::kPositive, Need::kOptional, out.float_std_factor);
-  f.number(sm, s, "single_std_factor", 1.0, Sign::kPositive, Need::kOptional,
-           out.single_std_factor);
-  f.number(sm, s, "lever_rate_window_s", 1.0, Sign::kNonNegative, Need::kOptional,
-           out.lever_rate_window_s);
   wholeNumber(f, sm, "num_threads", 1.0, out.num_threads);
   if (f.ok() && out.chi2_probability >= 1.0) {
     f.fail(sm["chi2_probability"],
@@ -73,9 +78,6 @@ void emitSmootherSection(YAML::Emitter& out, const SmootherConfig& c) {
   e.number("function_tolerance", c.function_tolerance, d.function_tolerance);
   e.text("covariance", c.covariance, d.covariance);
   e.text("initializer", c.initializer, d.initializer);
-  e.number("float_std_factor", c.float_std_factor, d.float_std_factor);
-  e.number("single_std_factor", c.single_std_factor, d.single_std_factor);
-  e.number("lever_rate_window_s", c.lever_rate_window_s, d.lever_rate_window_s);
   e.number("num_threads", c.num_threads, d.num_threads);
 }
 

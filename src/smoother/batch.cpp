@@ -60,7 +60,7 @@ bool ceresCovariances(ChainGraph& graph, const SmootherOptions& options,
                                                      ss.data())) {
       return false;
     }
-    ekf::StateMatrix& P = nodes[k].P;
+    ins::StateMatrix& P = nodes[k].P;
     P.topLeftCorner<9, 9>() = nn;
     P.topRightCorner<9, 12>() = ns;
     P.bottomLeftCorner<12, 9>() = ns.transpose();
@@ -128,15 +128,15 @@ CalibrationResult calibrationResult(ChainGraph& graph, const SmootherOptions& op
 
 }  // namespace
 
-std::vector<ekf::FilterState> deadReckonedNodes(const NodeSchedule& schedule,
+std::vector<ins::FullState> deadReckonedNodes(const NodeSchedule& schedule,
                                                 const std::vector<GnssEpoch>& gnss,
-                                                const ekf::FilterState& initial,
+                                                const ins::FullState& initial,
                                                 const SmootherOptions& options) {
-  std::vector<ekf::FilterState> out;
+  std::vector<ins::FullState> out;
   out.push_back(initial);
   ins::Strapdown mech(initial.nav);
   for (std::size_t k = 1; k < schedule.nodes.size(); ++k) {
-    ekf::FilterState s = out.back();
+    ins::FullState s = out.back();
     s.nav = propagateInterval(mech, out.back(), schedule.intervals[k - 1], false, nullptr);
     const NodeSpec& spec = schedule.nodes[k];
     if (spec.gnss_index >= 0) {
@@ -157,33 +157,18 @@ std::vector<ekf::FilterState> deadReckonedNodes(const NodeSchedule& schedule,
   return out;
 }
 
-std::vector<ekf::FilterState> filterNodes(const NodeSchedule& schedule, const imu::ImuLog& log,
+std::vector<ins::FullState> filterNodes(const NodeSchedule& schedule, const imu::ImuLog& log,
                                           const std::vector<GnssEpoch>& gnss,
-                                          const ekf::FilterState& initial,
-                                          const ekf::StateMatrix& P0,
+                                          const ins::FullState& initial,
+                                          const ins::StateMatrix& P0,
                                           const SmootherOptions& options) {
   ekf::EkfOptions o;
-  o.noise = options.noise;
-  o.p_b_a_b = options.p_b_a_b;
-  o.use_velocity = options.use_velocity;
-  o.float_std_factor = options.float_std_factor;
-  o.single_std_factor = options.single_std_factor;
-  o.lever_rate_window_s = options.lever_rate_window_s;
-  o.nhc = options.nhc;
-  o.nhc_std = options.nhc_std;
-  o.nhc_p_b_c_b = options.nhc_p_b_c_b;
-  o.nhc_R_v_b = options.nhc_R_v_b;
-  o.nhc_rate_hz = options.nhc_rate_hz;
-  o.zupt = options.zupt;
-  o.zupt_rate_hz = options.zupt_rate_hz;
-  o.zupt_std = options.zupt_std;
-  o.zaru_std = options.zaru_std;
-  o.static_detector = options.static_detector;
+  static_cast<ins::MeasurementOptions&>(o) = options;  // the same measurement model
   ekf::Ekf filter(initial, P0, o);
   // The estimate at each node time: after the update there (GNSS nodes), else at the IMU epoch.
   struct AtNodes : ekf::FilterObserver {
     const NodeSchedule* schedule;
-    std::vector<ekf::FilterState> out;
+    std::vector<ins::FullState> out;
     std::size_t next = 1;
     void take(const ekf::Ekf& e) {
       while (next < schedule->nodes.size() && schedule->nodes[next].t < e.time()) {
@@ -209,7 +194,7 @@ std::vector<ekf::FilterState> filterNodes(const NodeSchedule& schedule, const im
 namespace {
 
 BatchResult runBatchOnce(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
-                         const ekf::FilterState& initial, const ekf::StateMatrix& P0,
+                         const ins::FullState& initial, const ins::StateMatrix& P0,
                          const SmootherOptions& options) {
   const auto t_build = std::chrono::steady_clock::now();
   BatchResult result;
@@ -219,7 +204,7 @@ BatchResult runBatchOnce(const imu::ImuLog& log, const std::vector<GnssEpoch>& g
   stats.nodes = sched.nodes.size();
   stats.gnss_nodes = sched.gnss_nodes;
   stats.outage_nodes = sched.outage_nodes;
-  const std::vector<ekf::FilterState> init =
+  const std::vector<ins::FullState> init =
       options.initializer == BatchInitializer::kFilter
           ? filterNodes(sched, log, gnss, initial, P0, options)
           : deadReckonedNodes(sched, gnss, initial, options);
@@ -228,7 +213,7 @@ BatchResult runBatchOnce(const imu::ImuLog& log, const std::vector<GnssEpoch>& g
     return result;
   }
   for (std::size_t k = 0; k < init.size(); ++k) {  // Ceres aborts on a non-finite parameter block
-    if (!ekf::isFinite(init[k])) {
+    if (!ins::isFinite(init[k])) {
       stats.failure = "the initial value of node " + std::to_string(k) + " (t = " +
                       std::to_string(sched.nodes[k].t.seconds()) + " s) is not finite";
       return result;
@@ -305,7 +290,7 @@ BatchResult runBatchOnce(const imu::ImuLog& log, const std::vector<GnssEpoch>& g
 // staying at the config's: a wrong mounting otherwise leaves the initial
 // attitude, and through a_n the time offset's model, off by as much.
 BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
-                     const ekf::FilterState& initial, const ekf::StateMatrix& P0,
+                     const ins::FullState& initial, const ins::StateMatrix& P0,
                      const SmootherOptions& options) {
   BatchResult result = runBatchOnce(log, gnss, initial, P0, options);
   const CalibrationOptions& c = options.calibrate;
@@ -332,7 +317,7 @@ BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
     }
     // The start's position came from the GNSS epoch stamped t0 (an alignment), which now sits at
     // t0 - s on the IMU time (s, the shift so far): the state at t0 is that plus v s.
-    ekf::FilterState start = initial;
+    ins::FullState start = initial;
     start.nav.p_llh = geodesy::llhPlusNed(
         initial.nav.p_llh, initial.nav.v_eb_n * (o.calibrate.time_offset0 - c.time_offset0));
     BatchResult next = runBatchOnce(log, moved, start, P0, o);

@@ -24,21 +24,16 @@ using factors::kSensorDim;
 using factors::NodeMatrix;
 using factors::NodeVector;
 
-ekf::FilterState ChainNode::state() const {
-  ekf::FilterState s;
+ins::FullState ChainNode::state() const {
+  ins::FullState s;
   s.nav = factors::navFromBlock(nav.data(), t);
-  const Eigen::Map<const preint::SensorVector> v(sensors.data());
-  s.sensors.gyro_bias = v.segment<3>(preint::kGyroBias);
-  s.sensors.accel_bias = v.segment<3>(preint::kAccelBias);
-  s.sensors.gyro_scale = v.segment<3>(preint::kGyroScale);
-  s.sensors.accel_scale = v.segment<3>(preint::kAccelScale);
+  s.sensors = imu::sensorErrorsFromVector(Eigen::Map<const imu::SensorVector>(sensors.data()));
   return s;
 }
 
-void ChainNode::setState(const ekf::FilterState& s) {
+void ChainNode::setState(const ins::FullState& s) {
   factors::navToBlock(s.nav, nav.data());
-  Eigen::Map<preint::SensorVector> v(sensors.data());
-  v << s.sensors.gyro_bias, s.sensors.accel_bias, s.sensors.gyro_scale, s.sensors.accel_scale;
+  Eigen::Map<imu::SensorVector>(sensors.data()) = imu::toVector(s.sensors);
 }
 
 ChainGraph::ChainGraph(const SmootherOptions& options, const std::vector<GnssEpoch>& gnss,
@@ -62,8 +57,8 @@ ChainGraph::ChainGraph(const SmootherOptions& options, const std::vector<GnssEpo
     gate_position_ = chi2Quantile(options.chi2_probability, 3.0);
     gate_velocity_ = gate_position_;
   }
-  if (options.zupt_gate_probability > 0.0 && options.zupt_gate_probability < 1.0)
-    zupt_gate_ = chi2Quantile(options.zupt_gate_probability, 3.0);
+  if (options.gate_probability > 0.0 && options.gate_probability < 1.0)
+    zupt_gate_ = chi2Quantile(options.gate_probability, 3.0);
   if (calibrating()) addCalibrationBlocks();
 }
 
@@ -103,7 +98,7 @@ void ChainGraph::addCalibrationBlocks() {
   }
 }
 
-void ChainGraph::addNode(const NodeSpec& spec, const ekf::FilterState& initial,
+void ChainGraph::addNode(const NodeSpec& spec, const ins::FullState& initial,
                          const IntervalData* interval, bool with_gnss) {
   nodes_.emplace_back();
   ChainNode& n = nodes_.back();
@@ -132,8 +127,7 @@ void ChainGraph::addNode(const NodeSpec& spec, const ekf::FilterState& initial,
     prev.process_id = addResidual(prev.process.get(), nullptr, prev.sensors.data(), n.sensors.data());
   }
   if (options_.nhc && nodes_.size() == 1) {
-    // The filter's first NHC epoch is one period after the start.
-    next_nhc_ = n.t.plusNanoseconds(std::llround(1e9 / options_.nhc_rate_hz));
+    nhc_clock_.emplace(options_.nhc_rate_hz, n.t);  // the filter's clock
   } else if (options_.nhc) {
     addNhcFactors(nodes_[nodes_.size() - 2], n, interval);
   }
@@ -148,7 +142,6 @@ void ChainGraph::addNode(const NodeSpec& spec, const ekf::FilterState& initial,
 // The filter applies the NHC after the IMU sample at which its period has
 // elapsed (ekf::runFilter): the same epochs here, each with the filter's std.
 void ChainGraph::addNhcFactors(ChainNode& prev, ChainNode& n, const IntervalData* interval) {
-  const std::int64_t period_ns = std::llround(1e9 / options_.nhc_rate_hz);
   const Eigen::Map<const preint::SensorVector> s_prev(prev.sensors.data());
   const NavState nav_prev = factors::navFromBlock(prev.nav.data());
   const Eigen::Vector3d g_n = geodesy::normalGravityNed(nav_prev.p_llh.x(), nav_prev.p_llh.z());
@@ -165,8 +158,7 @@ void ChainGraph::addNhcFactors(ChainNode& prev, ChainNode& n, const IntervalData
   for (std::size_t k = 0; k < count; ++k) {
     const imu::ImuSample& piece = interval->pieces[k];
     partial.integrate(piece);
-    if (!interval->output_at_end[k] || piece.t < next_nhc_) continue;
-    while (next_nhc_ <= piece.t) next_nhc_ = next_nhc_.plusNanoseconds(period_ns);
+    if (!interval->output_at_end[k] || !nhc_clock_->due(piece.t)) continue;
     if (k + 1 == count) {
       n.nhc = std::make_unique<factors::NonHolonomicFactor>(nhcLever(*interval, k), mountingEstimated());
       n.nhc_id = addResidual(n.nhc.get(), nullptr, blocks(n));
@@ -233,7 +225,7 @@ void ChainGraph::addGnssFactors(ChainNode& n, const NodeSpec& spec) {
 void ChainGraph::createGnssFactors(ChainNode& n, const NodeSpec& spec) {
   if (spec.gnss_index < 0) return;
   const GnssEpoch& e = gnss_[static_cast<std::size_t>(spec.gnss_index)];
-  const double scale = qualityStdScale(e.quality, options_);
+  const double scale = options_.qualityStdScale(e.quality);
   const Eigen::Vector3d pos_std = (scale * e.pos_std_n).cwiseMax(1e-6);
   if (calibrating()) {
     createCalibratedGnssFactors(n, spec, e, scale);
@@ -265,7 +257,7 @@ void ChainGraph::createCalibratedGnssFactors(ChainNode& n, const NodeSpec& spec,
           ? Eigen::Vector3d(options_.noise.arw.cwiseAbs2() / spec.rate_window_s)
           : Eigen::Vector3d::Zero();
   const Eigen::Vector3d vel_std = (scale * e.vel_std_n).cwiseMax(1e-6);
-  const ekf::FilterState s = n.state();
+  const ins::FullState s = n.state();
   const Eigen::Vector3d f_b = spec.f_raw_b - s.sensors.accel_bias;
   const Eigen::Vector3d& p = s.nav.p_llh;
   // The first node has no IMU data before it: its acceleration is unknown and its velocity gives no
@@ -316,7 +308,7 @@ void ChainGraph::deactivate(GnssFactorState& g) {
   g.active = false;
 }
 
-void ChainGraph::addInitialPrior(const ekf::StateMatrix& P0) {
+void ChainGraph::addInitialPrior(const ins::StateMatrix& P0) {
   ChainNode& n = nodes_.front();
   n.prior.reset(factors::LinearPrior::fromCovariance(n.nav.data(), n.sensors.data(), P0));
   n.prior_id = addResidual(n.prior.get(), nullptr, n.nav.data(), n.sensors.data());

@@ -1,9 +1,8 @@
 // The filter's zero-velocity / zero-rate epochs in the chain: the same detector
 // and clock as ekf::runFilter (ins::StaticDetector, ins::StaticUpdateClock), the
-// same 6-dim measurement and R (factors::ZeroMotionFactor, ekf::staticMeasurement).
+// same 6-dim measurement and R (factors::ZeroMotionFactor, the filter's ekf::staticMeasurement whitened).
 #include <cmath>
 
-#include "tandem/ekf/gnss_measurement.h"
 #include "tandem/geodesy/earth.h"
 #include "tandem/geodesy/gravity.h"
 #include "tandem/preint/sensor_model.h"
@@ -33,7 +32,7 @@ void ChainGraph::addZuptFactors(ChainNode& prev, ChainNode& n, const IntervalDat
     factors::ZeroMotion m;
     m.w_raw_b = zupt_raw_.meanRate();
     m.zupt_std = options_.zupt_std;
-    m.zaru_std = ekf::zeroRateStd(options_.zaru_std, options_.noise, zupt_detector_.windowDuration());
+    m.zaru_std = ins::zeroRateStd(options_.zaru_std, options_.noise, zupt_detector_.windowDuration());
     if (at_node) {
       m.w_ie_n = geodesy::earthRateNed(factors::navFromBlock(n.nav.data()).p_llh.x());
       auto cost = std::make_unique<factors::ZeroMotionFactor>(m);

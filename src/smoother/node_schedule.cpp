@@ -70,12 +70,6 @@ std::vector<NodeSpec> nodeTimes(const imu::ImuLog& log, const std::vector<GnssEp
 
 }  // namespace
 
-double qualityStdScale(int quality, const SmootherOptions& options) {
-  if (quality == 2) return options.float_std_factor;
-  if (quality >= 3) return options.single_std_factor;
-  return 1.0;
-}
-
 // The raw specific force at a node is averaged over this long before it [s].
 constexpr double kForceWindowS = antenna::kAccelerationWindowS;
 

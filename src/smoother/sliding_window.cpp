@@ -41,7 +41,7 @@ NodeEstimate estimateOf(const ChainNode& n, const factors::NodeMatrix& P) {
 class Window {
  public:
   Window(const NodeSchedule& sched, const std::vector<GnssEpoch>& gnss,
-         const ekf::FilterState& initial, const SmootherOptions& options, const OutputSink& lagged,
+         const ins::FullState& initial, const SmootherOptions& options, const OutputSink& lagged,
          const OutputSink& realtime, WindowStats& stats)
       : sched_(sched),
         options_(options),
@@ -52,8 +52,8 @@ class Window {
         mech_rt_(initial.nav),
         mech_lag_(initial.nav) {}
 
-  void run(const ekf::FilterState& initial, const ekf::StateMatrix& P0) {
-    if (!ekf::isFinite(initial) || !P0.allFinite()) {
+  void run(const ins::FullState& initial, const ins::StateMatrix& P0) {
+    if (!ins::isFinite(initial) || !P0.allFinite()) {
       stats_.failure = "the initial state or its covariance is not finite";
       return;
     }
@@ -65,11 +65,11 @@ class Window {
     for (std::size_t k = 1; k < sched_.nodes.size() && stats_.failure.empty(); ++k) {
       // Causal output up to the new node, and its initial value, from the newest estimate.
       const NodeEstimate& newest = newest_;
-      ekf::FilterState predicted = newest.state;
+      ins::FullState predicted = newest.state;
       predicted.nav = propagateInterval(mech_rt_, newest.state, sched_.intervals[k - 1], false,
                                         [&](const NavState& s) { emitRealtime(s, newest); });
       predicted.nav.t = sched_.nodes[k].t;
-      if (!ekf::isFinite(predicted)) {  // Ceres aborts on a non-finite parameter block: never give it one
+      if (!ins::isFinite(predicted)) {  // Ceres aborts on a non-finite parameter block: never give it one
         stats_.failure = "the IMU prediction to node " + std::to_string(k) + " (t = " +
                          std::to_string(predicted.nav.t.seconds()) + " s) is not finite";
         return;
@@ -96,7 +96,7 @@ class Window {
 
  private:
   void emitRealtime(const NavState& s, const NodeEstimate& from) {
-    ekf::FilterState row;
+    ins::FullState row;
     row.nav = s;
     row.sensors = from.state.sensors;
     realtime_(row, from.P);
@@ -223,7 +223,7 @@ class Window {
 }  // namespace
 
 WindowStats runWindow(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
-                      const ekf::FilterState& initial, const ekf::StateMatrix& P0,
+                      const ins::FullState& initial, const ins::StateMatrix& P0,
                       const SmootherOptions& options, const OutputSink& lagged,
                       const OutputSink& realtime) {
   const auto t0 = Clock::now();

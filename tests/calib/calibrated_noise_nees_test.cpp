@@ -228,7 +228,7 @@ void perturbedInitial(const NavState& truth, std::mt19937_64& rng, io::RunConfig
     dv[i] = normal(rng) * ini.vel_std_n[i];
     dphi[i] = normal(rng) * ini.rpy_std[i];
   }
-  const ekf::FilterState start = perturbedStart(truth, dr, dphi);
+  const ins::FullState start = perturbedStart(truth, dr, dphi);
   config.initial.time_s = truth.t.seconds();
   config.initial.p_llh = start.nav.p_llh;
   config.initial.v_n = start.nav.v_eb_n + dv;

@@ -27,7 +27,7 @@ struct Track : FilterObserver {
   void onOutput(const Ekf& ekf) override {
     while (k_ < sim_.truth.size() && sim_.truth[k_].t < ekf.time()) ++k_;
     const NavState& truth = sim_.truth[k_];
-    const FilterState est = ekf.estimate();
+    const FullState est = ekf.estimate();
     Eigen::Matrix<double, kNavDim, 1> e;
     e << geodesy::nedFromLlhDelta(est.nav.p_llh, truth.p_llh), truth.v_eb_n - est.nav.v_eb_n,
         attitudeMinus(truth.q_n_b, est.nav.q_n_b);
@@ -78,7 +78,7 @@ void runFrom(const sim::SimOutput& o, imu::ImuGrade grade, bool true_start, Trac
   opt.gate_probability = 0.0;
   opt.noise.gyro_bias_initial_std.reset();
   opt.noise.accel_bias_initial_std.reset();
-  FilterState start;
+  FullState start;
   StateMatrix P0;
   if (true_start) {
     start = testing::perturbedStart(o.truth.front(), Eigen::Vector3d(0.05, -0.05, 0.1),

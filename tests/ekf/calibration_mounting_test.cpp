@@ -25,7 +25,7 @@ TEST(CalibrationMounting, PitchAndYawRecoveredRollStaysAtThePrior) {
     o.nhc = true;
     o.nhc_std = Eigen::Vector2d::Constant(0.05);
     o.calibrate.mounting = true;
-    const FilterState start = testing::perturbedStart(sim.truth.front(), Eigen::Vector3d(0.05, -0.05, 0.1),
+    const FullState start = testing::perturbedStart(sim.truth.front(), Eigen::Vector3d(0.05, -0.05, 0.1),
                                                       Eigen::Vector3d(0.1, -0.1, 0.5) * units::kDegToRad);
     Ekf filter(start, initialCovariance(o.noise), o);
     FilterObserver none;

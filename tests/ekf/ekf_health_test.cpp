@@ -9,8 +9,8 @@
 namespace tandem::ekf {
 namespace {
 
-FilterState start() {
-  FilterState s;
+FullState start() {
+  FullState s;
   s.nav.p_llh = Eigen::Vector3d(0.7, -1.8, 1600.0);  // lat, lon [rad], h [m]
   return s;
 }
@@ -22,7 +22,7 @@ EkfOptions options() {
   return o;
 }
 
-GnssEpoch positionFix(const FilterState& s, double std_m) {
+GnssEpoch positionFix(const FullState& s, double std_m) {
   GnssEpoch e;
   e.t = s.nav.t;
   e.p_llh = s.nav.p_llh;

@@ -23,7 +23,7 @@ sim::SimOutput simulateOrDie(const sim::Scenario& s) {
   return std::move(r).value();
 }
 
-double maxHorizontalDifference(const std::vector<FilterState>& a, const std::vector<FilterState>& b) {
+double maxHorizontalDifference(const std::vector<FullState>& a, const std::vector<FullState>& b) {
   double worst = 0.0;
   for (std::size_t k = 0; k < a.size(); ++k) {
     worst = std::max(worst, geodesy::nedFromLlhDelta(a[k].nav.p_llh, b[k].nav.p_llh).head<2>().norm());
@@ -31,11 +31,11 @@ double maxHorizontalDifference(const std::vector<FilterState>& a, const std::vec
   return worst;
 }
 
-double horizontalRms(const std::vector<FilterState>& est, const std::vector<NavState>& truth) {
+double horizontalRms(const std::vector<FullState>& est, const std::vector<NavState>& truth) {
   return eval::summarize(eval::compareToReference(navOf(est), truth).errors).horizontal_rms;
 }
 
-double outageRms(const std::vector<FilterState>& est, const sim::SimOutput& o) {
+double outageRms(const std::vector<FullState>& est, const sim::SimOutput& o) {
   const auto err = eval::compareToReference(navOf(est), o.truth).errors;
   const double a = maxHorizontalIn(err, o.truth.front().t, 200, 260);
   const double b = maxHorizontalIn(err, o.truth.front().t, 420, 480);

@@ -16,7 +16,7 @@ namespace tandem::ekf {
 using NavVariance = Eigen::Matrix<double, kNavDim, 1>;
 
 struct Collected : FilterObserver {
-  std::vector<FilterState> states;
+  std::vector<FullState> states;
   std::vector<NavVariance> P;
   std::vector<double> rejected_at;
   void onOutput(const Ekf& ekf) override {
@@ -29,7 +29,7 @@ struct Collected : FilterObserver {
 };
 
 struct RunResult {
-  std::vector<FilterState> ekf_states, rts_states;
+  std::vector<FullState> ekf_states, rts_states;
   std::vector<NavVariance> ekf_P, rts_P;
   std::vector<double> rejected_at;
   FilterRunSummary summary;
@@ -49,7 +49,7 @@ inline EkfOptions driveOptions(imu::ImuGrade grade, EkfOptions::Mode mode, bool 
 
 inline RunResult runDrive(const sim::SimOutput& sim, const EkfOptions& o, bool with_rts) {
   const EkfOptions::Mode mode = o.mode;
-  const FilterState start = testing::perturbedStart(sim.truth.front(), Eigen::Vector3d(0.05, -0.05, 0.1),
+  const FullState start = testing::perturbedStart(sim.truth.front(), Eigen::Vector3d(0.05, -0.05, 0.1),
                                                     Eigen::Vector3d(0.1, -0.1, 0.5) * units::kDegToRad);
   Ekf filter(start, initialCovariance(o.noise), o);
   Collected collected;
@@ -71,9 +71,9 @@ inline RunResult runDrive(const sim::SimOutput& sim, const EkfOptions& o, bool w
   return r;
 }
 
-inline std::vector<NavState> navOf(const std::vector<FilterState>& states) {
+inline std::vector<NavState> navOf(const std::vector<FullState>& states) {
   std::vector<NavState> out;
-  for (const FilterState& s : states) out.push_back(s.nav);
+  for (const FullState& s : states) out.push_back(s.nav);
   return out;
 }
 
@@ -88,7 +88,7 @@ inline double maxHorizontalIn(const std::vector<eval::EpochError>& errors, Times
 }
 
 // Fraction of epochs whose position, velocity and attitude errors are inside 3 sigma, per component.
-inline double fractionInside3Sigma(const std::vector<FilterState>& est, const std::vector<NavVariance>& P,
+inline double fractionInside3Sigma(const std::vector<FullState>& est, const std::vector<NavVariance>& P,
                             const std::vector<NavState>& truth) {
   std::size_t inside = 0, total = 0;
   for (std::size_t k = 0; k < est.size(); ++k) {

@@ -25,7 +25,7 @@ GnssEpoch epochNear(const NavState& nav) {
 }
 
 TEST(GnssMeasurement, JacobiansMatchNumericalDifferences) {
-  FilterState s;
+  FullState s;
   s.nav.p_llh = Eigen::Vector3d(degToRad(51.1), degToRad(-114.4), 1100.0);
   s.nav.v_eb_n = Eigen::Vector3d(8.5, 5.1, -0.4);
   s.nav.q_n_b = quatFromEuler(Eigen::Vector3d(degToRad(-0.3), degToRad(2.5), degToRad(30.9)));
@@ -35,7 +35,7 @@ TEST(GnssMeasurement, JacobiansMatchNumericalDifferences) {
 
   // The measurement is a function of the true state: z(x) = meas - h(x), and
   // with w_true = (w_raw - b) / (1 + s) the sensor errors enter through the rate.
-  const auto innovation = [&](const FilterState& x) {
+  const auto innovation = [&](const FullState& x) {
     const Eigen::Vector3d w = (w_raw - x.sensors.gyro_bias).cwiseQuotient(Eigen::Vector3d::Ones() + x.sensors.gyro_scale);
     return gnssMeasurement(x.nav, w, lever, epoch, true, 1.0).z;
   };
@@ -58,7 +58,7 @@ TEST(GnssMeasurement, JacobiansMatchNumericalDifferences) {
 // The calibration columns (time offset, lever arm) and, with a non-zero shift of the model, the
 // navigation columns against numerical differences of z in the calibration values and the state.
 TEST(GnssMeasurement, CalibrationColumnsMatchNumericalDifferences) {
-  FilterState s;
+  FullState s;
   s.nav.p_llh = Eigen::Vector3d(degToRad(51.1), degToRad(-114.4), 1100.0);
   s.nav.v_eb_n = Eigen::Vector3d(8.5, 5.1, -0.4);
   s.nav.q_n_b = quatFromEuler(Eigen::Vector3d(degToRad(-0.3), degToRad(2.5), degToRad(30.9)));
@@ -110,7 +110,7 @@ TEST(GnssMeasurement, CalibrationColumnsMatchNumericalDifferences) {
 }
 
 TEST(GnssMeasurement, PositionOnlyWithoutVelocity) {
-  FilterState s;
+  FullState s;
   s.nav.p_llh = Eigen::Vector3d(0.5, 0.5, 0.0);
   GnssEpoch epoch;
   epoch.p_llh = s.nav.p_llh;
@@ -123,14 +123,14 @@ TEST(GnssMeasurement, PositionOnlyWithoutVelocity) {
 }
 
 TEST(NonHolonomic, JacobianMatchesNumericalDifferences) {
-  FilterState s;
+  FullState s;
   s.nav.p_llh = Eigen::Vector3d(degToRad(40.0), degToRad(-105.0), 1600.0);
   s.nav.v_eb_n = Eigen::Vector3d(8.0, -6.0, 0.3);
   s.nav.q_n_b = quatFromEuler(Eigen::Vector3d(degToRad(2.0), degToRad(-3.0), degToRad(-40.0)));
   const Eigen::Vector2d nhc_std(0.1, 0.3);  // lateral, vertical
   // The constraint at a point 1.5 m ahead of and 0.8 m below the IMU, turning at (0.05, -0.1, 0.3) rad/s.
   const Eigen::Vector3d p_b_c_b(1.5, 0.2, 0.8), w_raw(0.05, -0.1, 0.3);
-  const auto nhc = [&](const FilterState& x) {
+  const auto nhc = [&](const FullState& x) {
     const Eigen::Vector3d w = (w_raw - x.sensors.gyro_bias)
                                   .cwiseQuotient(Eigen::Vector3d::Ones() + x.sensors.gyro_scale);
     return nonHolonomicMeasurement(x.nav, nhc_std, p_b_c_b, w);
@@ -147,7 +147,7 @@ TEST(NonHolonomic, JacobianMatchesNumericalDifferences) {
   // Mounted 1/3/5 deg (roll, pitch, yaw) in the vehicle: the same check.
   const Eigen::Matrix3d R_v_b =
       quatFromEuler(Eigen::Vector3d(degToRad(1.0), degToRad(3.0), degToRad(5.0))).toRotationMatrix().transpose();
-  const auto mounted = [&](const FilterState& x) {
+  const auto mounted = [&](const FullState& x) {
     const Eigen::Vector3d w = (w_raw - x.sensors.gyro_bias)
                                   .cwiseQuotient(Eigen::Vector3d::Ones() + x.sensors.gyro_scale);
     return nonHolonomicMeasurement(x.nav, nhc_std, p_b_c_b, w, Eigen::Vector3d::Zero(), R_v_b);
@@ -188,13 +188,13 @@ TEST(NonHolonomic, JacobianMatchesNumericalDifferences) {
 }
 
 TEST(StaticUpdates, ZeroRateJacobianMatchesNumericalDifferences) {
-  FilterState s;
+  FullState s;
   s.nav.p_llh = Eigen::Vector3d(degToRad(40.0), degToRad(-105.0), 1600.0);
   s.nav.q_n_b = quatFromEuler(Eigen::Vector3d(degToRad(2.0), degToRad(-3.0), degToRad(-40.0)));
   s.sensors.gyro_bias = Eigen::Vector3d(1e-3, -2e-3, 5e-4);
   s.sensors.gyro_scale = Eigen::Vector3d(1e-3, 2e-3, -1e-3);
   const Eigen::Vector3d w_raw(0.01, -0.02, 0.03);
-  const auto z = [&](const FilterState& x) {
+  const auto z = [&](const FullState& x) {
     const Eigen::Vector3d w = (w_raw - x.sensors.gyro_bias).cwiseQuotient(Eigen::Vector3d::Ones() + x.sensors.gyro_scale);
     return zeroRateMeasurement(x.nav, w, 1e-4).z;
   };

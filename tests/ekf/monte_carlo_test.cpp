@@ -26,7 +26,7 @@ struct Consistency : FilterObserver {
     const double t = secondsBetween(sim_.truth.front().t, ekf.time());
     if (std::fmod(t + 1e-9, kCheckEvery) > 1e-6) return;
     const NavState& truth = sim_.truth[k_];
-    const FilterState est = ekf.estimate();
+    const FullState est = ekf.estimate();
     Eigen::Matrix<double, kNavDim, 1> e;
     e << geodesy::nedFromLlhDelta(est.nav.p_llh, truth.p_llh), truth.v_eb_n - est.nav.v_eb_n,
         attitudeMinus(truth.q_n_b, est.nav.q_n_b);
@@ -85,8 +85,8 @@ TEST(MonteCarlo, NeesAndNisInsideChiSquareBounds) {
     std::normal_distribution<double> normal(0.0, 1.0);
     Eigen::Matrix<double, kNavDim, 1> d;
     for (int i = 0; i < kNavDim; ++i) d[i] = normal(rng) * std::sqrt(P0(i, i));
-    const FilterState start = testing::perturbedStart(o.truth.front(), -d.segment<3>(0), -d.segment<3>(6));
-    FilterState start_v = start;
+    const FullState start = testing::perturbedStart(o.truth.front(), -d.segment<3>(0), -d.segment<3>(6));
+    FullState start_v = start;
     start_v.nav.v_eb_n -= d.segment<3>(3);
     Ekf filter(start_v, P0, opt);
     Consistency c(o);

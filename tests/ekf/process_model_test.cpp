@@ -17,8 +17,8 @@ namespace {
 
 using units::degToRad;
 
-FilterState nominalState(double lat_deg) {
-  FilterState s;
+FullState nominalState(double lat_deg) {
+  FullState s;
   s.nav.t = Timestamp::fromSeconds(1000.0);
   s.nav.p_llh = Eigen::Vector3d(degToRad(lat_deg), degToRad(-114.0), 800.0);
   s.nav.v_eb_n = Eigen::Vector3d(15.0, -8.0, 0.4);
@@ -40,7 +40,7 @@ imu::ImuSample rawSample(Timestamp t_end, double dt) {
 }
 
 // Propagates `state` over n raw samples with its own sensor compensation.
-FilterState propagate(FilterState state, int n, double dt) {
+FullState propagate(FullState state, int n, double dt) {
   ins::Strapdown mech(state.nav);
   const auto step_ns = static_cast<std::int64_t>(std::llround(dt * 1e9));
   for (int k = 0; k < n; ++k) {
@@ -51,7 +51,7 @@ FilterState propagate(FilterState state, int n, double dt) {
   return state;
 }
 
-StateMatrix accumulatedPhi(FilterState state, int n, double dt, const imu::ImuNoise& noise) {
+StateMatrix accumulatedPhi(FullState state, int n, double dt, const imu::ImuNoise& noise) {
   StateMatrix phi = StateMatrix::Identity();
   ins::Strapdown mech(state.nav);
   const auto step_ns = static_cast<std::int64_t>(std::llround(dt * 1e9));
@@ -74,8 +74,8 @@ TEST(ProcessModel, PhiMatchesMechanizationDifferences) {
   const int n = 400;
   const double eps[7] = {2.0, 0.2, 2e-3, 2e-4, 2e-2, 2e-3, 2e-3};
   for (double lat_deg : {45.0, -33.0, 75.0}) {
-    const FilterState nominal = nominalState(lat_deg);
-    const FilterState nominal_end = propagate(nominal, n, dt);
+    const FullState nominal = nominalState(lat_deg);
+    const FullState nominal_end = propagate(nominal, n, dt);
     const StateMatrix phi = accumulatedPhi(nominal, n, dt, noise);
     for (int i = 0; i < kStateDim; ++i) {
       StateVector dx = StateVector::Zero();
@@ -104,7 +104,7 @@ TEST(ProcessModel, BlockPropagationEqualsDenseProduct) {
   for (int i = 0; i < kStateDim; ++i)
     for (int j = 0; j < kStateDim; ++j) L(i, j) = normal(rng);
   StateMatrix P = L * L.transpose();
-  const FilterState s = nominalState(30.0);
+  const FullState s = nominalState(30.0);
   imu::ImuNoise noise;
   const Transition tr = discreteTransition(s.nav, Eigen::Vector3d(0.01, 0.02, 0.3), Eigen::Vector3d(1, 2, -9.8),
                                            0.005, noise);
@@ -118,7 +118,7 @@ TEST(ProcessModel, BlockPropagationEqualsDenseProduct) {
 
 TEST(ProcessModel, BlockBackpropagationEqualsDenseProduct) {
   // The RTS pass's adjoint recursions: Phi^T lambda and Phi^T Lambda Phi.
-  const FilterState s = nominalState(3.0);
+  const FullState s = nominalState(3.0);
   imu::ImuNoise noise;
   const Transition tr = discreteTransition(s.nav, Eigen::Vector3d(0.01, 0.02, 0.3), Eigen::Vector3d(1, 2, -9.8),
                                            0.005, noise);
@@ -136,9 +136,9 @@ TEST(ProcessModel, BlockBackpropagationEqualsDenseProduct) {
 TEST(ProcessModel, FactorRecursionsEqualDenseProducts) {
   // The RTS pass's factored recursions (rts.h): Nt Phi, Mt Phi^T + Nt' Q and X Phi_nn^T, with the
   // block structure they skip (zero position-attitude block, diagonal position-velocity block).
-  const FilterState s = nominalState(47.0);
+  const FullState s = nominalState(47.0);
   imu::ImuNoise noise;
-  FilterState moving = s;  // moving: the transport-rate terms of F are non-zero
+  FullState moving = s;  // moving: the transport-rate terms of F are non-zero
   moving.nav.v_eb_n = Eigen::Vector3d(12.0, -7.0, 0.4);
   const Transition tr = discreteTransition(moving.nav, Eigen::Vector3d(0.01, -0.02, 0.3),
                                            Eigen::Vector3d(0.5, -1.0, -9.8), 0.005, noise);
@@ -182,7 +182,7 @@ namespace {
 // The nominal sensor errors follow the Gauss-Markov mean, which is the prior (initial) value: a
 // calibrated bias given as the initial state is kept, not pulled towards zero with e^{-t/tau}.
 TEST(ProcessModel, NominalSensorErrorsRelaxTowardsThePriorMean) {
-  FilterState start;
+  FullState start;
   start.nav.p_llh = Eigen::Vector3d(units::degToRad(45.0), units::degToRad(7.0), 100.0);
   start.sensors.gyro_bias = Eigen::Vector3d(40.0, -20.0, 10.0) * units::kDegPerHourToRadPerSec;
   start.sensors.accel_scale = Eigen::Vector3d::Constant(1e-3);
@@ -195,7 +195,7 @@ TEST(ProcessModel, NominalSensorErrorsRelaxTowardsThePriorMean) {
     s.t = start.nav.t.plusNanoseconds(10'000'000LL * k);
     filter.propagate(s);
   }
-  const FilterState est = filter.estimate();
+  const FullState est = filter.estimate();
   EXPECT_LT((est.sensors.gyro_bias - start.sensors.gyro_bias).norm(), 1e-15);
   EXPECT_LT((est.sensors.accel_scale - start.sensors.accel_scale).norm(), 1e-15);
 }

@@ -43,7 +43,7 @@ TEST_P(RtsEquality, MatchesThePerStepRtsAtEveryEpoch) {
   opt.noise = imu::noisePreset(imu::ImuGrade::kAutomotive);
   opt.p_b_a_b = Eigen::Vector3d(1.72, 0.30, -1.49);
   opt.nhc = c.nhc;
-  FilterState start;
+  FullState start;
   start.nav = o.truth.front();
   start.nav.p_llh.z() += 0.3;
   const StateMatrix P0 = initialCovariance(Eigen::Vector3d::Constant(0.5), Eigen::Vector3d::Constant(0.1),
@@ -116,7 +116,7 @@ TEST(RtsStreaming, StopsWhenTheSinkSaysSo) {
   const sim::SimOutput& o = drive();
   EkfOptions opt;
   opt.noise = imu::noisePreset(imu::ImuGrade::kAutomotive);
-  FilterState start;
+  FullState start;
   start.nav = o.truth.front();
   Ekf filter(start, initialCovariance(Eigen::Vector3d::Constant(0.5), Eigen::Vector3d::Constant(0.1),
                                       Eigen::Vector3d::Constant(0.01), opt.noise),

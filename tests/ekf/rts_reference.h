@@ -23,7 +23,7 @@ class ReferenceRts : public FilterObserver {
 
  private:
   struct Step {
-    FilterState nominal_after;  // nominal at the end of the step, before any update there
+    FullState nominal_after;  // nominal at the end of the step, before any update there
     imu::ImuSample sample;      // the raw step (compensated again from the nominal before it)
     bool output_at_end = false;
   };
@@ -33,12 +33,12 @@ class ReferenceRts : public FilterObserver {
     StateMatrix P_post;
     StateVector x_post;          // estimate relative to the pre-update nominal
     StateVector correction;      // fed back at the node (feedback mode), else 0
-    FilterState nominal_post;    // nominal after the update (and reset)
+    FullState nominal_post;    // nominal after the update (and reset)
   };
 
   imu::ImuNoise noise_;
   bool feedback_;
-  FilterState current_nominal_;
+  FullState current_nominal_;
   std::vector<Step> steps_;
   std::vector<Node> nodes_;
 };
@@ -106,7 +106,7 @@ inline std::vector<SmoothedEpoch> ReferenceRts::smooth(std::size_t* failed_steps
     x[0] = node.x_post - node.correction;
     for (std::size_t i = 0; i < m; ++i) {
       const Step& step = steps_[begin + i];
-      const FilterState& before = (i == 0) ? node.nominal_post : steps_[begin + i - 1].nominal_after;
+      const FullState& before = (i == 0) ? node.nominal_post : steps_[begin + i - 1].nominal_after;
       const imu::ImuSample s = compensate(step.sample, before.sensors);
       tr[i] = discreteTransition(before.nav, s.dtheta_b / s.dt, s.dv_b / s.dt, s.dt, noise_);
       P[i + 1] = P[i];

@@ -69,9 +69,9 @@ inline ekf::StateMatrix initialCovariance(const imu::ImuNoise& noise) {
 }
 
 // Filter start: the truth perturbed by its initial std (deterministic offsets).
-inline ekf::FilterState perturbedStart(const NavState& truth, const Eigen::Vector3d& pos_off,
+inline ins::FullState perturbedStart(const NavState& truth, const Eigen::Vector3d& pos_off,
                                        const Eigen::Vector3d& att_off) {
-  ekf::FilterState s;
+  ins::FullState s;
   s.nav = truth;
   ekf::StateVector dx = ekf::StateVector::Zero();
   dx.segment<3>(ekf::kPos) = pos_off;

@@ -8,6 +8,7 @@
 #include "../preint/preint_support.h"
 #include "factor_test_support.h"
 #include "tandem/ekf/gnss_measurement.h"
+#include "tandem/ins/measurement_options.h"
 #include "tandem/factors/manifolds.h"
 #include "tandem/factors/zero_motion_factor.h"
 #include "tandem/geodesy/earth.h"
@@ -71,7 +72,7 @@ TEST(ZeroMotionFactor, IsTheFiltersMeasurementWhitened) {
   Node n = nodeFrom(nav, s);
   const Eigen::Vector3d w_raw(1e-4, -2e-4, 3e-4);
   const double window = 0.8;
-  const double zaru_std = ekf::zeroRateStd(0.0, noise, window);
+  const double zaru_std = ins::zeroRateStd(0.0, noise, window);
   const ZeroMotion zm = zeroMotionAt(factors::navFromBlock(n.nav), w_raw, 0.02, zaru_std);
   const double* params[2] = {n.nav, n.s.data()};
   Residual6 e;

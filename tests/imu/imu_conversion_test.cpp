@@ -32,6 +32,19 @@ TEST(IncrementsFromRates, FewerThanTwoSamplesGiveNothing) {
   EXPECT_TRUE(incrementsFromRates({ImuRateSample{}}).empty());
 }
 
+TEST(MedianSampleInterval, IgnoresGapsAndJitter) {
+  ImuLog log;
+  std::int64_t t_ns = 0;
+  for (int k = 0; k < 101; ++k) {
+    t_ns += k == 50 ? 1'000'000'000 : (k % 2 == 0 ? 4'900'000 : 5'100'000);  // 200 Hz with jitter, one 1 s gap
+    ImuSample s;
+    s.t = Timestamp::fromNanoseconds(t_ns);
+    log.push_back(s);
+  }
+  EXPECT_NEAR(medianSampleInterval(log), 0.005, 0.0001 + 1e-12);
+  EXPECT_EQ(medianSampleInterval(ImuLog(log.begin(), log.begin() + 1)), 0.0);
+}
+
 TEST(RotateToBody, AppliesMountingRotation) {
   ImuLog log(1);
   log[0].dtheta_b = Eigen::Vector3d(1, 0, 0);

@@ -70,7 +70,7 @@ TEST(BatchSchedule, NodesAtGnssEpochsAndEverySpacingInGaps) {
   }
   EXPECT_EQ(in_gap, 6u);
   std::size_t rows = 0;
-  emitBatchOutput(r, [&](const ekf::FilterState&, const ekf::StateMatrix&) { ++rows; });
+  emitBatchOutput(r, [&](const ins::FullState&, const ekf::StateMatrix&) { ++rows; });
   EXPECT_EQ(rows, sim.imu_measured.size());
 }
 
@@ -97,11 +97,11 @@ TEST(RobustGnss, OutliersAreDroppedAndCounted) {
                                      testing::initialCovariance(so.noise), so);
   std::vector<NavState> b, w;
   emitBatchOutput(batch,
-                  [&](const ekf::FilterState& x, const ekf::StateMatrix&) { b.push_back(x.nav); });
+                  [&](const ins::FullState& x, const ekf::StateMatrix&) { b.push_back(x.nav); });
   const WindowStats ws = runWindow(
       sim.imu_measured, sim.gnss, testing::driveStart(sim), testing::initialCovariance(so.noise),
-      so, [&](const ekf::FilterState& x, const ekf::StateMatrix&) { w.push_back(x.nav); },
-      [](const ekf::FilterState&, const ekf::StateMatrix&) {});
+      so, [&](const ins::FullState& x, const ekf::StateMatrix&) { w.push_back(x.nav); },
+      [](const ins::FullState&, const ekf::StateMatrix&) {});
   const OutlierCounts& bo = batch.stats.outliers;
   const OutlierCounts& wo = ws.outliers;
   const double b_err =
@@ -129,7 +129,7 @@ TEST(RobustGnss, OutliersAreDroppedAndCounted) {
                                   testing::initialCovariance(so.noise), soft);
   std::vector<NavState> c;
   emitBatchOutput(rw,
-                  [&](const ekf::FilterState& x, const ekf::StateMatrix&) { c.push_back(x.nav); });
+                  [&](const ins::FullState& x, const ekf::StateMatrix&) { c.push_back(x.nav); });
   const double c_err =
       eval::summarize(eval::compareToReference(c, sim.truth).errors).horizontal_max;
   std::printf(
@@ -153,8 +153,8 @@ TEST(SmootherHealth, ANonFiniteStateIsAFailureNotAnAbort) {
   std::size_t non_finite_rows = 0;
   const WindowStats ws = runWindow(
       sim.imu_measured, sim.gnss, testing::driveStart(sim), testing::initialCovariance(so.noise), so,
-      [&](const ekf::FilterState& x, const ekf::StateMatrix&) { non_finite_rows += ekf::isFinite(x) ? 0 : 1; },
-      [](const ekf::FilterState&, const ekf::StateMatrix&) {});
+      [&](const ins::FullState& x, const ekf::StateMatrix&) { non_finite_rows += ekf::isFinite(x) ? 0 : 1; },
+      [](const ins::FullState&, const ekf::StateMatrix&) {});
   EXPECT_NE(ws.failure.find("is not finite"), std::string::npos) << ws.failure;
   EXPECT_EQ(non_finite_rows, 0u) << "the lagged stream stops before a broken node";
   // The same drive without the corrupt sample has no failure.

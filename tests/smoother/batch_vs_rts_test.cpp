@@ -30,7 +30,7 @@ TEST_P(BatchVsRts, NoiseFreeImuDriveAgreesWithinAFractionOfSigma) {
   ASSERT_TRUE(simr.ok());
   const sim::SimOutput& sim = simr.value();
   SmootherOptions so = testing::smootherOptionsFor(imu::ImuGrade::kTactical, true);
-  ekf::FilterState start = testing::driveStart(sim);
+  ins::FullState start = testing::driveStart(sim);
   if (GetParam() == Variant::kNhcLever) {
     // Position-only GNSS so that the NHC carries weight; the point 0.8 m below the IMU, where the
     // simulated vehicle's NHC still holds to ~1 cm/s (its roll and pitch rates are small).

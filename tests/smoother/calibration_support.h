@@ -121,7 +121,7 @@ inline CalibrationOutcome runCalibration(const sim::SimOutput& sim, const Calibr
   CalibrationOutcome out;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (trajectory != nullptr) {
-    smoother::emitBatchOutput(r, [trajectory](const ekf::FilterState& s, const ekf::StateMatrix&) {
+    smoother::emitBatchOutput(r, [trajectory](const ins::FullState& s, const ekf::StateMatrix&) {
       trajectory->push_back(s.nav);
     });
   }
@@ -203,7 +203,7 @@ inline FilterCalibrationOutcome runFilterCalibration(const sim::SimOutput& sim, 
   const auto truth = std::find_if(sim.truth.begin(), sim.truth.end(),
                                   [&](const NavState& n) { return n.t == filter.time(); });
   if (truth == sim.truth.end()) return out;
-  ekf::FilterState true_state = filter.estimate();
+  ins::FullState true_state = filter.estimate();
   true_state.nav = *truth;
   Eigen::Matrix<double, 13, 1> e;
   // truth - estimate in both parts (true = estimate (+) dx; out.error is estimate - truth).

@@ -27,9 +27,6 @@ smoother:
   function_tolerance: 1e-10
   covariance: ceres
   initializer: dead_reckoning
-  float_std_factor: 2
-  single_std_factor: 20
-  lever_rate_window_s: 0.05
   num_threads: 2
 )");
   auto run = loadRunConfig(path);
@@ -47,9 +44,6 @@ smoother:
   EXPECT_EQ(s.function_tolerance, 1e-10);
   EXPECT_EQ(s.covariance, "ceres");
   EXPECT_EQ(s.initializer, "dead_reckoning");
-  EXPECT_EQ(s.float_std_factor, 2.0);
-  EXPECT_EQ(s.single_std_factor, 20.0);
-  EXPECT_EQ(s.lever_rate_window_s, 0.05);
   EXPECT_EQ(s.num_threads, 2);
 }
 
@@ -67,7 +61,9 @@ TEST(SmootherConfig, ErrorsNameFileAndLine) {
   const std::vector<std::string> cases = {
       "smoother:\n  window_seconds: 30\n", "smoother:\n  robust_loss: tukey\n",
       "smoother:\n  window_s: -1\n", "smoother:\n  max_iterations: 2.5\n",
-      "smoother:\n  chi2_probability: 1\n"};
+      "smoother:\n  chi2_probability: 1\n",
+      // the measurement model's keys live in ekf: only (one value for every estimator)
+      "smoother:\n  float_std_factor: 2\n", "smoother:\n  lever_rate_window_s: 0.05\n"};
   for (const std::string& text : cases) {
     TempDir dir;
     auto c = loadRunConfig(dir.write("bad.yaml", "imu: {file: /abs/imu.txt, rate_hz: 200}\n" + text));
@@ -76,6 +72,26 @@ TEST(SmootherConfig, ErrorsNameFileAndLine) {
     const std::string expected = "bad.yaml:3:";
     EXPECT_NE(c.error().message.find(expected), std::string::npos) << c.error().message;
   }
+}
+
+// The shared keys, read once under ekf:, reach the filter's and the smoothers' options alike.
+TEST(SmootherConfig, SharedMeasurementKeysLiveUnderEkf) {
+  TempDir dir;
+  auto run = loadRunConfig(dir.write("run.yaml", R"(imu: {file: /abs/imu.txt, rate_hz: 200}
+ekf:
+  float_std_factor: 2
+  single_std_factor: 20
+  lever_rate_window_s: 0.05
+)"));
+  ASSERT_TRUE(run.ok()) << run.error().message;
+  const EkfConfig& e = run.value().ekf;
+  EXPECT_EQ(e.float_std_factor, 2.0);
+  EXPECT_EQ(e.single_std_factor, 20.0);
+  EXPECT_EQ(e.lever_rate_window, 0.05);
+  TempDir bad;
+  auto moved = loadRunConfig(bad.write("run.yaml", "imu: {file: /abs/imu.txt, rate_hz: 200}\nsmoother:\n  single_std_factor: 20\n"));
+  ASSERT_FALSE(moved.ok());
+  EXPECT_NE(moved.error().message.find("set ekf.single_std_factor instead"), std::string::npos) << moved.error().message;
 }
 
 }  // namespace

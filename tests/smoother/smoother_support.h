@@ -16,7 +16,7 @@ namespace tandem::testing {
 
 using NavVariance = Eigen::Matrix<double, ekf::kNavDim, 1>;
 
-inline ekf::FilterState driveStart(const sim::SimOutput& sim) {
+inline ins::FullState driveStart(const sim::SimOutput& sim) {
   return perturbedStart(sim.truth.front(), Eigen::Vector3d(0.05, -0.05, 0.1),
                         Eigen::Vector3d(0.1, -0.1, 0.5) * units::kDegToRad);
 }
@@ -36,7 +36,7 @@ struct Trajectory {
 
 // A smoother output callback that appends each state and its navigation variances to t.
 inline auto collectInto(Trajectory& t) {
-  return [&t](const ekf::FilterState& s, const ekf::StateMatrix& P) {
+  return [&t](const ins::FullState& s, const ekf::StateMatrix& P) {
     t.nav.push_back(s.nav);
     t.var.push_back(P.diagonal().head<ekf::kNavDim>());
   };
@@ -46,27 +46,13 @@ inline auto collectInto(Trajectory& t) {
 // The filter's options for the smoother's measurement model (the same keys in a run config).
 inline ekf::EkfOptions filterOptionsFor(const smoother::SmootherOptions& so) {
   ekf::EkfOptions o;
-  o.noise = so.noise;
-  o.p_b_a_b = so.p_b_a_b;
-  o.use_velocity = so.use_velocity;
-  o.lever_rate_window_s = so.lever_rate_window_s;
-  o.nhc = so.nhc;
-  o.nhc_std = so.nhc_std;
-  o.nhc_p_b_c_b = so.nhc_p_b_c_b;
-  o.nhc_R_v_b = so.nhc_R_v_b;
-  o.nhc_rate_hz = so.nhc_rate_hz;
-  o.zupt = so.zupt;
-  o.zupt_rate_hz = so.zupt_rate_hz;
-  o.zupt_std = so.zupt_std;
-  o.zaru_std = so.zaru_std;
-  o.static_detector = so.static_detector;
-  if (so.zupt_gate_probability > 0.0 && so.zupt_gate_probability < 1.0) o.gate_probability = so.zupt_gate_probability;
+  static_cast<ins::MeasurementOptions&>(o) = so;
   return o;
 }
 
 inline ekf::FilterRunSummary runFilterAndRts(const sim::SimOutput& sim, const smoother::SmootherOptions& so,
                             Trajectory* ekf_out, Trajectory* rts_out,
-                            const std::optional<ekf::FilterState>& start = std::nullopt) {
+                            const std::optional<ins::FullState>& start = std::nullopt) {
   const ekf::EkfOptions o = filterOptionsFor(so);
   ekf::Ekf filter(start ? *start : driveStart(sim), initialCovariance(so.noise), o);
   ekf::RtsRecorder recorder(filter, o.noise, true);

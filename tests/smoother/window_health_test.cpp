@@ -27,11 +27,11 @@ struct WindowRun {
 
 WindowRun runOn(const sim::SimOutput& sim, const ekf::StateMatrix& P0, const SmootherOptions& so) {
   WindowRun run;
-  const OutputSink lagged = [&run](const ekf::FilterState&, const ekf::StateMatrix& P) {
+  const OutputSink lagged = [&run](const ins::FullState&, const ekf::StateMatrix& P) {
     ++run.rows;
     run.non_finite_covariances += P.allFinite() ? 0 : 1;
   };
-  const OutputSink none = [](const ekf::FilterState&, const ekf::StateMatrix&) {};
+  const OutputSink none = [](const ins::FullState&, const ekf::StateMatrix&) {};
   run.stats = runWindow(sim.imu_measured, sim.gnss, testing::driveStart(sim), P0, so, lagged, none);
   return run;
 }

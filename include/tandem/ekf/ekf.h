@@ -20,46 +20,17 @@
 #include "tandem/ekf/process_model.h"
 #include "tandem/imu/imu_model.h"
 #include "tandem/imu/imu_sample.h"
+#include "tandem/ins/measurement_options.h"
 #include "tandem/ins/static_detector.h"
 #include "tandem/ins/strapdown.h"
 
 namespace tandem::ekf {
 
-struct EkfOptions {
+// The shared measurement model (ins/measurement_options.h) and the filter's own choices.
+struct EkfOptions : ins::MeasurementOptions {
   enum class Mode { kFeedback, kFeedforward };
   Mode mode = Mode::kFeedback;
-  imu::ImuNoise noise;
-  Eigen::Vector3d p_b_a_b = Eigen::Vector3d::Zero();  // lever arm [m], body FRD
-  bool use_velocity = true;
-  // NIS gate: reject when NIS > chi2 quantile(gate_probability, dim); <= 0 disables.
-  double gate_probability = 0.9999;
-  // After this many consecutive rejections the next epoch is accepted (gate re-opened).
-  int gate_reopen_after = 5;
-  // RTKLIB quality: std multiplied by these for float (Q=2) and other non-fix (Q=3..6) epochs.
-  double float_std_factor = 3.0;
-  double single_std_factor = 10.0;
-  // The body rate in the lever-arm velocity term is averaged over this window
-  // (one 200 Hz sample of a consumer gyro is ~0.7 deg/s of noise); the averaged
-  // rate's noise, ARW^2 / window, is added to R_v.
-  double lever_rate_window_s = 0.02;
-  // Non-holonomic constraint (land vehicle: no lateral or vertical body
-  // velocity at the IMU), applied at nhc_rate_hz with std nhc_std (lateral, vertical) [m/s];
-  // off by default.
-  bool nhc = false;
-  double nhc_rate_hz = 10.0;
-  Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);
-  // Where the constraint holds (e.g. the rear axle at the ground), relative to the IMU, body FRD [m].
-  Eigen::Vector3d nhc_p_b_c_b = Eigen::Vector3d::Zero();
-  // The vehicle frame the constraint holds in (the IMU's mounting): R_v_b maps body to vehicle axes.
-  Eigen::Matrix3d nhc_R_v_b = Eigen::Matrix3d::Identity();
-  // Zero-velocity and zero-angular-rate updates while the IMU window is static
-  // (ins::StaticDetector), at zupt_rate_hz; off by default.
-  bool zupt = false;
-  double zupt_rate_hz = 1.0;
-  double zupt_std = 0.02;    // [m/s]
-  double zaru_std = 0.0;     // [rad/s]; 0 = ARW / sqrt(window) from the noise model
-  ins::StaticDetectorOptions static_detector;
-  // Calibration states (time offset, lever arm; calibration_states.h): off by default.
+  // Calibration states (time offset, lever arm, mounting; calibration_states.h): off by default.
   CalibrationStateOptions calibrate;
 };
 
@@ -89,7 +60,7 @@ struct EkfStats {
 
 class Ekf {
  public:
-  Ekf(const FilterState& initial, const StateMatrix& P0, const EkfOptions& options);
+  Ekf(const FullState& initial, const StateMatrix& P0, const EkfOptions& options);
 
   // One IMU interval; the sample must start at the current time.
   void propagate(const imu::ImuSample& raw);
@@ -104,8 +75,8 @@ class Ekf {
   const EkfOptions& options() const { return options_; }
 
   // Best estimate: the nominal state (feedback) or nominal (+) dx (feed-forward).
-  FilterState estimate() const;
-  const FilterState& nominal() const { return nominal_; }
+  FullState estimate() const;
+  const FullState& nominal() const { return nominal_; }
   const StateVector& errorEstimate() const { return dx_; }
   const StateMatrix& covariance() const { return P_; }
   const Transition& lastTransition() const { return transition_; }
@@ -132,7 +103,6 @@ class Ekf {
   const StateVector& lastCorrection() const { return last_correction_; }
 
  private:
-  double stdScale(int quality) const;
   UpdateResult applyMeasurement(const Measurement& m, bool gnss_gate);
   // The update with the calibration states (P, P_xc, P_cc as one covariance).
   UpdateResult applyAugmented(const Measurement& m, bool gnss_gate);
@@ -147,7 +117,7 @@ class Ekf {
 
   EkfOptions options_;
   ins::Strapdown mech_;
-  FilterState nominal_;
+  FullState nominal_;
   SensorErrors prior_sensors_;  // the Gauss-Markov mean of the sensor errors: the initial ones
   StateVector dx_ = StateVector::Zero();
   StateVector last_correction_ = StateVector::Zero();

@@ -89,8 +89,5 @@ Measurement zeroRateMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib
 // averaged over the static detector's window. The smoother's ZeroMotionFactor is this whitened.
 Measurement staticMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b, double zupt_std,
                               double zaru_std);
-// The zero-rate std [rad/s]: the configured one, or (configured <= 0) the rate noise of the window's
-// mean, max(ARW) / sqrt(window) (window at least 1 ms).
-double zeroRateStd(double configured, const imu::ImuNoise& noise, double window_s);
 
 }  // namespace tandem::ekf

@@ -55,7 +55,7 @@ namespace tandem::ekf {
 // velocity, attitude; 648 bytes instead of the full 3.5 kB per IMU epoch), plus
 // the variances of the sensor errors.
 struct SmoothedEpoch {
-  FilterState state;
+  FullState state;
   Eigen::Matrix<double, kNavDim, kNavDim> P_nav;
   Eigen::Matrix<double, kSensorDim, 1> sensor_var;
 };
@@ -112,7 +112,7 @@ class RtsRecorder : public FilterObserver {
     StateMatrix P_post;
     StateVector x_post;      // estimate relative to the pre-update nominal
     StateVector correction;  // fed back at the boundary (feedback mode), else 0
-    FilterState nominal_post;
+    FullState nominal_post;
     ins::Strapdown mech = ins::Strapdown(NavState{});
   };
   struct Adjoint {
@@ -130,7 +130,7 @@ class RtsRecorder : public FilterObserver {
     std::vector<Eigen::Matrix<double, kNavDim, kNavDim>> P_nav;  // the filter's, after each step
     std::vector<Eigen::Matrix<double, kSensorDim, 1>> sensor_var;
     std::vector<StateVector> x;
-    std::vector<FilterState> nominal;
+    std::vector<FullState> nominal;
     std::vector<char> output;
     std::vector<FactorRows> Nt;  // the information factor after each step (process_model.h)
   };

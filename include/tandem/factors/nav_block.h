@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 
 #include "tandem/core/nav_state.h"
+#include "tandem/ins/error_state.h"
 #include "tandem/preint/sensor_model.h"
 
 namespace tandem::factors {
@@ -28,10 +29,12 @@ inline constexpr int kNavTangent = 9;
 inline constexpr int kLlh = 0;  // ambient offsets
 inline constexpr int kVelocity = 3;
 inline constexpr int kQuat = 6;
-inline constexpr int kDr = 0;  // tangent offsets
-inline constexpr int kDv = 3;
-inline constexpr int kPhi = 6;
-inline constexpr int kSensorDim = preint::kSensorDim;
+// The tangent is the head of the shared error state (ins/error_state.h), the sensor block its tail.
+inline constexpr int kDr = ins::kPos;  // tangent offsets
+inline constexpr int kDv = ins::kVel;
+inline constexpr int kPhi = ins::kAtt;
+inline constexpr int kSensorDim = ins::kSensorDim;
+static_assert(kNavTangent == ins::kNavDim);
 
 using NavTangent = Eigen::Matrix<double, kNavTangent, 1>;
 

@@ -11,6 +11,18 @@ namespace tandem::geodesy {
 // Exact GeographicLib value (~175 ns per call).
 Eigen::Vector3d normalGravityNed(double lat, double h);
 
+// Somigliana's closed form of normal gravity on the WGS-84 ellipsoid (NIMA TR8350.2 eq. 4-1),
+//   g = g_e (1 + k sin^2 L) / sqrt(1 - e^2 sin^2 L),
+// with its derivative in latitude: the gradients of the filter's F (ekf/process_model.cpp),
+// where the closed form's first-order accuracy is plenty. sin_lat = sin L, cos_lat = cos L.
+inline constexpr double kSomiglianaGe = 9.7803253359;      // equatorial normal gravity [m/s^2]
+inline constexpr double kSomiglianaK = 0.00193185265241;  // Somigliana's constant [-]
+struct SomiglianaGravity {
+  double g;        // [m/s^2]
+  double dg_dlat;  // [m/s^2/rad]
+};
+SomiglianaGravity somiglianaGravity(double sin_lat, double cos_lat);
+
 // The same field for the mechanization's inner loop: GeographicLib values and
 // first derivatives at an anchor, re-anchored when the point moves more than
 // kMaxLatStep or kMaxHeightStep away. The first-order Taylor error is below

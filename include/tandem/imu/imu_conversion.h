@@ -1,6 +1,8 @@
 #pragma once
 // Conversions applied to a log once, before any estimator sees it.
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cstddef>
 #include <utility>
 #include <vector>
 
@@ -22,6 +24,18 @@ void rotateToBody(const Eigen::Quaterniond& q_b_s, ImuLog& log);
 
 // Adds a constant offset to every timestamp (a late IMU clock has a negative offset).
 void shiftTime(double offset_s, ImuLog& log);
+
+// The median interval between consecutive samples' stamps [s] (the nominal rate of a log without
+// one is its inverse; robust to gaps and jitter); 0 with fewer than two samples.
+template <typename Sample>
+double medianSampleInterval(const std::vector<Sample>& samples) {
+  std::vector<double> dt;
+  dt.reserve(samples.size());
+  for (std::size_t k = 1; k < samples.size(); ++k) dt.push_back(secondsBetween(samples[k - 1].t, samples[k].t));
+  if (dt.empty()) return 0.0;
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  return dt[dt.size() / 2];
+}
 
 }  // namespace tandem::imu
 

@@ -53,4 +53,19 @@ class StaticUpdateClock {
   Timestamp next_;
 };
 
+// When the non-holonomic pseudo-measurement is applied, one clock for the filter and the
+// smoother alike: at the first IMU sample end t at or after the next epoch, the first one
+// period after the start t0; the epochs then stay on the grid t0 + k / rate_hz (the ones a
+// long sample spans are skipped).
+class NhcUpdateClock {
+ public:
+  NhcUpdateClock(double rate_hz, Timestamp t0);
+  // Whether the NHC is due at the sample end t; advances the clock when it is.
+  bool due(Timestamp t);
+
+ private:
+  std::int64_t period_ns_;
+  Timestamp next_;
+};
+
 }  // namespace tandem::ins

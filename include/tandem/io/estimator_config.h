@@ -6,6 +6,7 @@
 //     gate_reopen_after: 5        # consecutive rejected epochs before the gate re-opens
 //     float_std_factor: 3.0       # RTKLIB Q=2 std multiplier
 //     single_std_factor: 10.0     # RTKLIB Q=3..6 std multiplier
+//     lever_rate_window_s: 0.02   # body-rate averaging for the lever-arm velocity [s]
 //     align_min_speed_m_s: 3.0    # initial.align: track — GNSS speed for the heading
 //     align_static_speed_m_s: 0.2 # GNSS speed below which the start counts as static
 //     align_max_static_s: 60      # longest static start used for levelling
@@ -25,8 +26,8 @@
 //     static_gyro_std_deg_s: 0.5  #   per-axis std of the rate and specific force
 //     static_accel_std_m_s2: 0.05 #   over the window, and the mean rate
 //     static_max_rate_deg_s: 1.0
-// The nhc*, zupt* and static_* keys are the model of the smoothers too (window,
-// window_rt, batch: apps/commands/smoother_estimators.cpp).
+// Every key but mode, align_*, gyrocompass and gsf_* is the measurement model of the
+// smoothers too (window, window_rt, batch): ins::MeasurementOptions, read once.
 // Read and checked by loadRunConfig (RunConfig::ekf, io/config.h); errors name
 // the config file and line. The KF-GINS dialect has no such section (defaults).
 #include <Eigen/Core>
@@ -40,6 +41,7 @@ struct EkfConfig {
   int gate_reopen_after = 5;
   double float_std_factor = 3.0;
   double single_std_factor = 10.0;
+  double lever_rate_window = 0.02;      // [s]
   double align_min_speed = 3.0;         // [m/s]
   double align_static_speed = 0.2;      // [m/s]
   double align_max_static = 60.0;       // [s]

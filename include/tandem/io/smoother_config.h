@@ -14,13 +14,12 @@
 //     function_tolerance: 1e-8       # batch
 //     covariance: chain              # chain | ceres | none (batch; chain: the chain's information)
 //     initializer: filter            # filter | dead_reckoning (batch initial values)
-//     float_std_factor: 3.0          # RTKLIB Q=2 std multiplier (as ekf.float_std_factor)
-//     single_std_factor: 10.0        # RTKLIB Q=3..6 std multiplier
-//     lever_rate_window_s: 0.02      # body-rate averaging for the lever-arm velocity
 //     num_threads: 1
-// The measurement model is the filter's: the smoothers read the `ekf:` section's
-// nhc*, zupt*, static_* keys (and gate_probability for the zero-velocity test of
-// the static epochs, docs/smoother.md); there are no smoother twins of them.
+// The measurement model is the filter's, read once (ins::MeasurementOptions): the smoothers
+// read the `ekf:` section's float/single_std_factor, lever_rate_window_s, gate_probability
+// (also the zero-velocity test of the static epochs, docs/smoother.md), gate_reopen_after,
+// nhc*, zupt*, static_* keys; there are no smoother twins of them (the three that had one
+// here are rejected with a pointer to ekf:).
 // Read and checked by loadRunConfig (RunConfig::smoother, io/config.h); errors
 // name the config file and line. The KF-GINS dialect has no such section (defaults).
 #include <string>
@@ -40,9 +39,6 @@ struct SmootherConfig {
   double function_tolerance = 1e-8;
   std::string covariance = "chain";
   std::string initializer = "filter";
-  double float_std_factor = 3.0;
-  double single_std_factor = 10.0;
-  double lever_rate_window_s = 0.02;
   int num_threads = 1;
 };
 

@@ -1,6 +1,6 @@
 #pragma once
-// The IMU sensor errors a preintegration is linearized about, as one vector in
-// the order of the filter's error-state tail (ekf/error_state.h, kBg..kSa):
+// The IMU sensor errors a preintegration is linearized about, as one vector: imu::SensorVector,
+// the layout of the shared error state's tail (ins/error_state.h, kBg..kSa):
 //   [0,3) b_g gyro bias [rad/s]      [3,6)  b_a accelerometer bias [m/s^2]
 //   [6,9) s_g gyro scale factor [-]  [9,12) s_a accelerometer scale factor [-]
 // Sensor model (the filter's): w_meas = (I + diag(s_g)) w + b_g, f likewise,
@@ -15,22 +15,16 @@
 
 namespace tandem::preint {
 
-inline constexpr int kGyroBias = 0;
-inline constexpr int kAccelBias = 3;
-inline constexpr int kGyroScale = 6;
-inline constexpr int kAccelScale = 9;
-inline constexpr int kSensorDim = 12;
-
-using SensorVector = Eigen::Matrix<double, kSensorDim, 1>;
+using imu::kAccelBias;
+using imu::kAccelScale;
+using imu::kGyroBias;
+using imu::kGyroScale;
+using imu::kSensorDim;
+using imu::SensorVector;
 
 // The shared model of imu/sensor_errors.h, on the vector layout above.
 inline imu::ImuSample compensate(const imu::ImuSample& raw, const SensorVector& s) {
-  imu::SensorErrors e;
-  e.gyro_bias = s.segment<3>(kGyroBias);
-  e.accel_bias = s.segment<3>(kAccelBias);
-  e.gyro_scale = s.segment<3>(kGyroScale);
-  e.accel_scale = s.segment<3>(kAccelScale);
-  return imu::compensate(raw, e);
+  return imu::compensate(raw, imu::sensorErrorsFromVector(s));
 }
 
 // A raw body rate through the same model, w = (w_raw - b_g) / (1 + s_g), with inv_scale = 1 / (1 + s_g):

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "tandem/core/gnss_epoch.h"
-#include "tandem/ekf/error_state.h"
+#include "tandem/ins/error_state.h"
 #include "tandem/imu/imu_sample.h"
 #include "tandem/smoother/chain_graph.h"
 #include "tandem/smoother/node_schedule.h"
@@ -86,21 +86,21 @@ struct BatchResult {
 };
 
 BatchResult runBatch(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
-                     const ekf::FilterState& initial, const ekf::StateMatrix& P0,
+                     const ins::FullState& initial, const ins::StateMatrix& P0,
                      const SmootherOptions& options);
 
 // The IMU-rate output (one sink call per IMU log epoch after the start).
 void emitBatchOutput(const BatchResult& result, const OutputSink& sink);
 
 // Initial values at the schedule's nodes.
-std::vector<ekf::FilterState> deadReckonedNodes(const NodeSchedule& schedule,
+std::vector<ins::FullState> deadReckonedNodes(const NodeSchedule& schedule,
                                                 const std::vector<GnssEpoch>& gnss,
-                                                const ekf::FilterState& initial,
+                                                const ins::FullState& initial,
                                                 const SmootherOptions& options);
-std::vector<ekf::FilterState> filterNodes(const NodeSchedule& schedule, const imu::ImuLog& log,
+std::vector<ins::FullState> filterNodes(const NodeSchedule& schedule, const imu::ImuLog& log,
                                           const std::vector<GnssEpoch>& gnss,
-                                          const ekf::FilterState& initial,
-                                          const ekf::StateMatrix& P0,
+                                          const ins::FullState& initial,
+                                          const ins::StateMatrix& P0,
                                           const SmootherOptions& options);
 
 }  // namespace tandem::smoother

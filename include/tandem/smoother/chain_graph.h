@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "tandem/core/gnss_epoch.h"
-#include "tandem/ekf/error_state.h"
+#include "tandem/ins/error_state.h"
 #include "tandem/factors/gnss_calibration_factors.h"
 #include "tandem/factors/gnss_factors.h"
 #include "tandem/factors/imu_factor.h"
@@ -88,8 +88,8 @@ struct ChainNode {
   ceres::ResidualBlockId imu_id = nullptr;
   ceres::ResidualBlockId process_id = nullptr;
 
-  ekf::FilterState state() const;
-  void setState(const ekf::FilterState& s);
+  ins::FullState state() const;
+  void setState(const ins::FullState& s);
 };
 
 struct OutlierCounts {
@@ -143,7 +143,7 @@ class ChainGraph {
   // Appends a node at `spec` with `initial` values; from the second node on it
   // is linked to the previous one through `interval` (preintegrated about the
   // previous node's current sensor estimate). Adds its GNSS factors.
-  void addNode(const NodeSpec& spec, const ekf::FilterState& initial, const IntervalData* interval,
+  void addNode(const NodeSpec& spec, const ins::FullState& initial, const IntervalData* interval,
                bool with_gnss = true);
   // The newest node's predicted covariance from the previous node's (P_prev):
   // the filter's prediction through the IMU and process factors' Jacobians,
@@ -157,7 +157,7 @@ class ChainGraph {
   GnssGate addGnssFactorsPredicted(const NodeSpec& spec, const factors::NodeMatrix& P_pred,
                                    bool force);
   // The initial-state prior on the first node: P0 in the filter's error coordinates.
-  void addInitialPrior(const ekf::StateMatrix& P0);
+  void addInitialPrior(const ins::StateMatrix& P0);
 
   // Returns termination FAILURE (with the reason in message) instead of solving when a
   // node or the cost is not finite, and when the solve leaves a node non-finite.
@@ -215,7 +215,7 @@ class ChainGraph {
   std::unique_ptr<ceres::LossFunction> loss_;
   factors::NavStateManifold nav_manifold_;
   std::deque<ChainNode> nodes_;
-  Timestamp next_nhc_;  // the filter's next NHC epoch
+  std::optional<ins::NhcUpdateClock> nhc_clock_;  // the filter's NHC epochs
   // options.zupt: the filter's detector (compensated increments), the raw window mean, its clock.
   ins::StaticDetector zupt_detector_;
   ins::StaticDetector zupt_raw_;

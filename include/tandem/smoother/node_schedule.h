@@ -48,7 +48,4 @@ struct NodeSchedule {
 NodeSchedule buildSchedule(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss, Timestamp t0,
                            const SmootherOptions& options);
 
-// The std multiplier of an epoch's RTKLIB quality (1 = fix or not given).
-double qualityStdScale(int quality, const SmootherOptions& options);
-
 }  // namespace tandem::smoother

@@ -1,12 +1,11 @@
 #pragma once
-// Options shared by the batch and sliding-window smoothers (SI units). The
-// measurement-model choices mirror the filter's (ekf::EkfOptions) so that the
-// only difference between `rts` and `batch` is the estimator.
+// Options of the batch and sliding-window smoothers (SI units): the measurement model
+// they share with the filter (ins::MeasurementOptions, the base of ekf::EkfOptions too),
+// so that the only difference between `rts` and `batch` is the estimator, and their own.
 #include <Eigen/Core>
 #include <optional>
 
-#include "tandem/imu/imu_model.h"
-#include "tandem/ins/static_detector.h"
+#include "tandem/ins/measurement_options.h"
 #include "tandem/preint/preintegration.h"
 
 namespace tandem::smoother {
@@ -49,42 +48,10 @@ struct CalibrationOptions {
   bool any() const { return time_offset || lever_arm || mounting; }
 };
 
-struct SmootherOptions {
-  imu::ImuNoise noise;
-  Eigen::Vector3d p_b_a_b =
-      Eigen::Vector3d::Zero();  // lever arm, antenna rel. to IMU, body FRD [m]
-  bool use_velocity = true;
-  // RTKLIB quality: std multiplied by these for float (Q=2) and other non-fix (Q>=3) epochs.
-  double float_std_factor = 3.0;
-  double single_std_factor = 10.0;
-  // Body rate of the lever-arm velocity term averaged over this window (as the filter).
-  double lever_rate_window_s = 0.02;
-
-  // Non-holonomic constraint (no lateral/vertical body velocity) at every node:
-  // the filter's ekf.nhc pseudo-measurement, which it applies nhc_rate_hz times
-  // per second; a node standing for an interval dt gets std / sqrt(nhc_rate_hz dt)
-  // (at least std), the same information per second as the filter's.
-  bool nhc = false;
-  Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);  // lateral, vertical [m/s]
-  Eigen::Vector3d nhc_p_b_c_b = Eigen::Vector3d::Zero();      // constraint point from the IMU, body [m]
-  Eigen::Matrix3d nhc_R_v_b = Eigen::Matrix3d::Identity();    // body -> the vehicle frame it holds in
-  double nhc_rate_hz = 10.0;  // [Hz]
-
-  // Zero velocity + zero angular rate while the IMU window is static: the filter's
-  // ekf.zupt pair (factors::ZeroMotionFactor, the filter's R), at the filter's
-  // epochs (ins::StaticDetector on the increments compensated with the previous
-  // node's sensors, ins::StaticUpdateClock). The filter's NIS gate rejects the
-  // epochs the detector takes for static while the vehicle moves smoothly (a
-  // cruise looks static to the IMU); here such an epoch gets no factor when its
-  // zero-velocity residual at the initial values fails the chi-square test
-  // (3 dof, zupt_gate_probability) against zupt_std alone.
-  bool zupt = false;
-  double zupt_rate_hz = 1.0;  // [Hz]
-  double zupt_std = 0.02;     // [m/s]
-  double zaru_std = 0.0;      // [rad/s]; 0 = max(ARW) / sqrt(window)
-  ins::StaticDetectorOptions static_detector;
-  double zupt_gate_probability = 0.9999;  // the filter's gate_probability; <= 0 or >= 1: no test
-
+// The shared measurement model (ins/measurement_options.h: noise, lever arm, GNSS quality scaling,
+// NHC, ZUPT/ZARU; the smoothers apply ekf.nhc*'s rate as information per second and test each static
+// epoch's zero velocity against gate_probability) and the smoothers' own choices.
+struct SmootherOptions : ins::MeasurementOptions {
   CalibrationOptions calibrate;  // batch only
 
   // Nodes: at every GNSS epoch; while GNSS is missing, one every outage_node_spacing_s.
@@ -99,9 +66,8 @@ struct SmootherOptions {
   double chi2_probability = 0.9999;
   OutlierAction outlier_action = OutlierAction::kDrop;
   // Window only: a new node's GNSS is first tested against its predicted
-  // covariance (innovation NIS, the filter's gate); after this many consecutive
-  // rejected epochs the next one is accepted (the gate re-opens, as the filter's).
-  int gate_reopen_after = 5;
+  // covariance (innovation NIS at chi2_probability, the filter's gate); after
+  // gate_reopen_after consecutive rejected epochs the next one is accepted.
 
   // Solver.
   int max_iterations = 30;  // per solve (batch); the window uses window_max_iterations

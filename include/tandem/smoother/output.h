@@ -1,7 +1,7 @@
 #pragma once
 // IMU-rate output from optimized nodes: the shared mechanization (ins::Strapdown)
 // is re-run from each node, on the raw increments compensated with that node's
-// sensor estimate (the filter's ekf::compensate), through the interval's pieces;
+// sensor estimate (the filter's imu::compensate), through the interval's pieces;
 // at the next node the optimized state takes over (correctState keeps the
 // coning/sculling history). Rows are written at the filter's output epochs.
 // Covariance between nodes: linear interpolation of the two nodes' marginal
@@ -9,7 +9,7 @@
 // in docs/smoother.md; at the nodes it is the smoother's own marginal.
 #include <functional>
 
-#include "tandem/ekf/error_state.h"
+#include "tandem/ins/error_state.h"
 #include "tandem/ins/strapdown.h"
 #include "tandem/smoother/node_schedule.h"
 
@@ -17,18 +17,18 @@ namespace tandem::smoother {
 
 struct NodeEstimate {
   Timestamp t;
-  ekf::FilterState state;
-  ekf::StateMatrix P = ekf::StateMatrix::Zero();
+  ins::FullState state;
+  ins::StateMatrix P = ins::StateMatrix::Zero();
   bool has_covariance = false;
 };
 
-using OutputSink = std::function<void(const ekf::FilterState&, const ekf::StateMatrix&)>;
+using OutputSink = std::function<void(const ins::FullState&, const ins::StateMatrix&)>;
 
 // Runs `mech` from `from` over `interval`; calls at_output(state) at every
 // output epoch before the interval's end (the end belongs to the next node) —
 // or at all of them when `include_end` (the tail after the last node).
 // Returns the state at the end of the interval.
-NavState propagateInterval(ins::Strapdown& mech, const ekf::FilterState& from,
+NavState propagateInterval(ins::Strapdown& mech, const ins::FullState& from,
                            const IntervalData& interval, bool include_end,
                            const std::function<void(const NavState&)>& at_output);
 

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "tandem/core/gnss_epoch.h"
-#include "tandem/ekf/error_state.h"
+#include "tandem/ins/error_state.h"
 #include "tandem/imu/imu_sample.h"
 #include "tandem/smoother/chain_graph.h"
 #include "tandem/smoother/options.h"
@@ -60,7 +60,7 @@ struct WindowStats {
 };
 
 WindowStats runWindow(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
-                      const ekf::FilterState& initial, const ekf::StateMatrix& P0,
+                      const ins::FullState& initial, const ins::StateMatrix& P0,
                       const SmootherOptions& options, const OutputSink& lagged,
                       const OutputSink& realtime);
 

@@ -1,12 +1,12 @@
-#include "tandem/ekf/error_state.h"
+#include "tandem/ins/error_state.h"
 
 #include "tandem/core/perturbation.h"
 #include "tandem/geodesy/earth.h"
 
-namespace tandem::ekf {
+namespace tandem::ins {
 
-FilterState applyCorrection(const FilterState& nominal, const StateVector& dx) {
-  FilterState out = nominal;
+FullState applyCorrection(const FullState& nominal, const StateVector& dx) {
+  FullState out = nominal;
   out.nav.p_llh = geodesy::llhPlusNed(nominal.nav.p_llh, dx.segment<3>(kPos));
   out.nav.v_eb_n += dx.segment<3>(kVel);
   out.nav.q_n_b = attitudePlus(nominal.nav.q_n_b, Eigen::Vector3d(dx.segment<3>(kAtt)));
@@ -17,7 +17,7 @@ FilterState applyCorrection(const FilterState& nominal, const StateVector& dx) {
   return out;
 }
 
-StateVector stateDifference(const FilterState& a, const FilterState& b) {
+StateVector stateDifference(const FullState& a, const FullState& b) {
   StateVector dx;
   dx.segment<3>(kPos) = geodesy::nedFromLlhDelta(b.nav.p_llh, a.nav.p_llh);
   dx.segment<3>(kVel) = a.nav.v_eb_n - b.nav.v_eb_n;
@@ -29,11 +29,11 @@ StateVector stateDifference(const FilterState& a, const FilterState& b) {
   return dx;
 }
 
-bool isFinite(const FilterState& s) {
+bool isFinite(const FullState& s) {
   const NavState& n = s.nav;
-  const SensorErrors& e = s.sensors;
+  const imu::SensorErrors& e = s.sensors;
   return n.p_llh.allFinite() && n.v_eb_n.allFinite() && n.q_n_b.coeffs().allFinite() && e.gyro_bias.allFinite() &&
          e.accel_bias.allFinite() && e.gyro_scale.allFinite() && e.accel_scale.allFinite();
 }
 
-}  // namespace tandem::ekf
+}  // namespace tandem::ins
