@@ -1,7 +1,5 @@
 #include "commands/outage_shard_files.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +9,7 @@
 #include "commands/outage_study_outputs.h"
 #include "commands/output_paths.h"
 #include "tandem/eval/json_text.h"
+#include "tandem/io/flat_document.h"
 #include "tandem/io/text_file.h"
 
 namespace tandem::app {
@@ -45,29 +44,26 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return fields;
 }
 
-// One manifest field as T; throws YAML::Exception (caught by the reader) or returns false.
+// One manifest field as T; false when it is missing or malformed.
 template <typename T>
-bool field(const YAML::Node& root, const char* key, T* value) {
-  const YAML::Node n = root[key];
-  if (!n || !n.IsScalar()) return false;
+bool field(const io::FlatDocument& doc, const char* key, T* value) {
+  const auto it = doc.scalars.find(key);
+  if (it == doc.scalars.end()) return false;
   if constexpr (std::is_same_v<T, std::string>) {
-    *value = n.Scalar();
+    *value = it->second;
     return true;
   } else {
-    return parseNumber(n.Scalar(), value);
+    return parseNumber(it->second, value);
   }
 }
 
 Result<ShardManifest> readManifest(const std::string& path) {
   const auto bad = [&](const std::string& what) { return fileError(path, 0, what); };
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    return bad("not a shard manifest (" + std::string(e.what()) + ")");
-  }
+  auto doc = io::readFlatDocument(path);
+  if (!doc) return bad("not a shard manifest (" + doc.error().message + ")");
+  const io::FlatDocument& root = doc.value();
   std::string format;
-  if (!root.IsMap() || !field(root, "format", &format) || format != kFormat) {
+  if (!field(root, "format", &format) || format != kFormat) {
     return bad(std::string("not a shard manifest (expected \"format\": \"") + kFormat + "\")");
   }
   ShardManifest m;
@@ -84,17 +80,15 @@ Result<ShardManifest> readManifest(const std::string& path) {
   m.first_usable = Timestamp::fromNanoseconds(first_ns);
   m.last_usable = Timestamp::fromNanoseconds(last_ns);
   if (m.shard.index < 1 || m.shard.index > m.shard.count) return bad("shard K/N out of range");
-  const YAML::Node lengths = root["lengths_s"], estimators = root["estimators"];
-  if (!lengths.IsSequence() || !estimators.IsSequence()) return bad("lengths_s and estimators must be lists");
-  for (const YAML::Node& l : lengths) {
+  const auto lengths = root.lists.find("lengths_s");
+  const auto estimators = root.lists.find("estimators");
+  if (lengths == root.lists.end() || estimators == root.lists.end()) return bad("lengths_s and estimators must be lists");
+  for (const std::string& l : lengths->second) {
     double v = 0.0;
-    if (!l.IsScalar() || !parseNumber(l.Scalar(), &v)) return bad("lengths_s: not a number");
+    if (!parseNumber(l, &v)) return bad("lengths_s: not a number");
     m.lengths_s.push_back(v);
   }
-  for (const YAML::Node& e : estimators) {
-    if (!e.IsScalar()) return bad("estimators: not a name");
-    m.estimators.push_back(e.Scalar());
-  }
+  m.estimators = estimators->second;
   return m;
 }
 
