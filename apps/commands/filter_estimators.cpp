@@ -22,17 +22,6 @@
 namespace tandem::app {
 namespace {
 
-Result<ins::AlignmentResult> alignFrom(Timestamp start, const imu::ImuLog& imu, const std::vector<GnssEpoch>& gnss,
-                                       const ins::AlignmentOptions& a) {
-  const auto imu0 =
-      std::find_if(imu.begin(), imu.end(), [&](const imu::ImuSample& s) { return s.t.plusSeconds(-s.dt) >= start; });
-  const auto gnss0 = std::find_if(gnss.begin(), gnss.end(), [&](const GnssEpoch& e) { return e.t >= start; });
-  if (imu0 == imu.end() || gnss0 == gnss.end()) {
-    return Error{"alignment: no IMU or GNSS data after initial.time_s = " + std::to_string(start.seconds()) + " s"};
-  }
-  return ins::align(imu::ImuLog(imu0, imu.end()), std::vector<GnssEpoch>(gnss0, gnss.end()), a);
-}
-
 Result<FilterSetup> initialFilterState(const io::RunConfig& config, const RunInputs& inputs) {
   const io::InitialConfig& ini = config.initial;
   const io::EkfConfig& ekf_config = config.ekf;
@@ -61,19 +50,15 @@ Result<FilterSetup> initialFilterState(const io::RunConfig& config, const RunInp
     a.gsf_yaw_std = ekf_config.gsf_yaw_std;
     a.gyro_bias_std = imu::initialSensorStd(config.imu.noise).head<3>().maxCoeff();
     a.p_b_a_b = config.gnss ? config.gnss->p_b_a_b : Eigen::Vector3d::Zero();
-    // gnss.use_velocity: false — the receiver's velocities are not used by the alignment either
-    // (it differences the positions instead).
-    std::vector<GnssEpoch> without_velocity;
-    const std::vector<GnssEpoch>* gnss = &inputs.gnss;
-    if (config.gnss && !config.gnss->use_velocity) {
-      without_velocity = inputs.gnss;
-      for (GnssEpoch& e : without_velocity) e.has_velocity = false;
-      gnss = &without_velocity;
-    }
+    // gnss.use_velocity: false — the receiver's velocities are not used by the alignment either.
+    a.use_gnss_velocity = !config.gnss || config.gnss->use_velocity;
     // initial.time_s given: align on the data from there on (a start anywhere in the log).
-    auto aligned = ini.time_s ? alignFrom(Timestamp::fromSeconds(*ini.time_s), inputs.imu, *gnss, a)
-                              : ins::align(inputs.imu, *gnss, a);
-    if (!aligned) return fileError(config.source_path, 0, aligned.error().message);
+    if (ini.time_s) a.start = Timestamp::fromSeconds(*ini.time_s);
+    auto aligned = ins::align(inputs.imu, inputs.gnss, a);
+    if (!aligned) {
+      return fileError(config.source_path, 0,
+                       aligned.error().message + (ini.time_s ? " (initial.time_s)" : std::string()));
+    }
     start.state.nav = aligned.value().state;
     start.state.sensors.gyro_bias += aligned.value().gyro_bias;
     start.how = aligned.value().method;

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "tandem/core/rotation.h"
 #include "tandem/geodesy/antenna.h"
@@ -42,8 +44,10 @@ double gyrocompassYaw(const Eigen::Vector3d& w_ib_b, double roll, double pitch) 
   return std::atan2(-w_l.y(), w_l.x());
 }
 
-Result<AlignmentResult> align(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
-                              const AlignmentOptions& options) {
+namespace {
+
+Result<AlignmentResult> alignFromLogStart(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
+                                          const AlignmentOptions& options) {
   if (log.empty()) return Error{"alignment: no IMU data"};
   if (gnss.empty()) return Error{"alignment: needs GNSS epochs (position, and heading in motion)"};
   AlignmentResult result;
@@ -147,6 +151,27 @@ Result<AlignmentResult> align(const imu::ImuLog& log, const std::vector<GnssEpoc
   result.method = (still.duration >= 1.0 ? "static levelling over " + std::to_string(still.duration) + " s, " : std::string()) +
                   "heading from GNSS velocity at " + std::to_string(epoch.t.seconds()) + " s";
   return result;
+}
+
+}  // namespace
+
+Result<AlignmentResult> align(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
+                              const AlignmentOptions& options) {
+  if (!options.start && options.use_gnss_velocity) return alignFromLogStart(log, gnss, options);
+  // A start anywhere: the data from there on (the first IMU interval beginning at or after it).
+  const Timestamp start = options.start.value_or(Timestamp::fromNanoseconds(std::numeric_limits<std::int64_t>::min()));
+  const auto imu0 =
+      std::find_if(log.begin(), log.end(), [&](const imu::ImuSample& s) { return s.t.plusSeconds(-s.dt) >= start; });
+  const auto gnss0 = std::find_if(gnss.begin(), gnss.end(), [&](const GnssEpoch& e) { return e.t >= start; });
+  if (imu0 == log.end() || gnss0 == gnss.end()) {
+    return Error{"alignment: no IMU or GNSS data after the start " + std::to_string(start.seconds()) + " s"};
+  }
+  std::vector<GnssEpoch> epochs(gnss0, gnss.end());
+  // Without the receiver's velocities the alignment differences the positions instead.
+  if (!options.use_gnss_velocity) {
+    for (GnssEpoch& e : epochs) e.has_velocity = false;
+  }
+  return alignFromLogStart(imu0 == log.begin() ? log : imu::ImuLog(imu0, log.end()), epochs, options);
 }
 
 }  // namespace tandem::ins

@@ -52,6 +52,10 @@ struct AlignmentOptions {
   bool gyrocompass = false;          // static: yaw by gyrocompassing (else from motion)
   bool estimate_gyro_bias = true;    // static mean gyro (minus the vertical Earth rate) as initial bias
   Eigen::Vector3d p_b_a_b = Eigen::Vector3d::Zero();
+  // Align on the data from this time on (a start anywhere in the log); unset: the log's start.
+  std::optional<Timestamp> start;
+  // false: the receiver's velocities are not used (the alignment differences the positions).
+  bool use_gnss_velocity = true;
 };
 
 struct AlignmentResult {
