@@ -22,15 +22,22 @@
 namespace tandem::app {
 namespace {
 
+// The configured initial sensor errors (initial.gyro_bias_deg_h, ...): the prior mean.
+imu::SensorErrors initialSensors(const io::InitialConfig& ini) {
+  imu::SensorErrors s;
+  s.gyro_bias = ini.gyro_bias;
+  s.accel_bias = ini.accel_bias;
+  s.gyro_scale = ini.gyro_scale;
+  s.accel_scale = ini.accel_scale;
+  return s;
+}
+
 Result<FilterSetup> initialFilterState(const io::RunConfig& config, const RunInputs& inputs) {
   const io::InitialConfig& ini = config.initial;
   const io::EkfConfig& ekf_config = config.ekf;
   FilterSetup start;
   Eigen::Vector3d rpy_std = ini.rpy_std;
-  start.state.sensors.gyro_bias = ini.gyro_bias;
-  start.state.sensors.accel_bias = ini.accel_bias;
-  start.state.sensors.gyro_scale = ini.gyro_scale;
-  start.state.sensors.accel_scale = ini.accel_scale;
+  start.state.sensors = initialSensors(ini);
   // Without an attitude the heading comes from the data (align: motion).
   if (ini.align == "none" && ini.rpy) {
     auto nav = initialState(config, inputs);
@@ -186,10 +193,7 @@ Result<FilterSetup> insSetup(const io::RunConfig& config, const RunInputs& input
   if (!nav) return nav.error();
   FilterSetup setup;
   setup.state.nav = nav.value();
-  setup.state.sensors.gyro_bias = config.initial.gyro_bias;
-  setup.state.sensors.accel_bias = config.initial.accel_bias;
-  setup.state.sensors.gyro_scale = config.initial.gyro_scale;
-  setup.state.sensors.accel_scale = config.initial.accel_scale;
+  setup.state.sensors = initialSensors(config.initial);
   setup.how = "initial state from the config";
   return setup;
 }

@@ -35,6 +35,7 @@ Ekf::Ekf(const FullState& initial, const StateMatrix& P0, const EkfOptions& opti
       nominal_(initial),
       prior_sensors_(initial.sensors),
       P_(P0),
+      recent_(std::max(options.lever_rate_window_s, antenna::kAccelerationWindowS)),
       detector_(options.static_detector) {
   transition_ = discreteTransition(initial.nav, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0,
                                    options.noise);
@@ -53,11 +54,7 @@ Ekf::Ekf(const FullState& initial, const StateMatrix& P0, const EkfOptions& opti
 void Ekf::propagate(const imu::ImuSample& raw) {
   const imu::ImuSample sample = compensate(raw, nominal_.sensors);
   w_ib_b_ = sample.dtheta_b / sample.dt;
-  recent_head_ = (recent_head_ + 1) % kRateRing;
-  recent_dtheta_[recent_head_] = sample.dtheta_b;
-  recent_dt_[recent_head_] = sample.dt;
-  recent_dv_[recent_head_] = sample.dv_b;
-  recent_count_ = std::min(recent_count_ + 1, kRateRing);
+  recent_.add(sample);
   if (options_.zupt) detector_.add(sample);
   const Eigen::Vector3d f_ib_b = sample.dv_b / sample.dt;
   transition_ = discreteTransition(nominal_.nav, w_ib_b_, f_ib_b, sample.dt, options_.noise);
@@ -79,40 +76,19 @@ void Ekf::propagate(const imu::ImuSample& raw) {
   }
 }
 
-double Ekf::recentSum(const std::array<Eigen::Vector3d, kRateRing>& values, double window_s,
-                      Eigen::Vector3d* sum) const {
-  *sum = Eigen::Vector3d::Zero();
-  double t = 0.0;
-  for (int i = 0; i < recent_count_ && t < window_s; ++i) {
-    const int k = (recent_head_ - i + kRateRing) % kRateRing;
-    *sum += values[k];
-    t += recent_dt_[k];
-  }
-  return t;
-}
-
-void Ekf::averagedRate(Eigen::Vector3d* w, double* window) const {
-  Eigen::Vector3d sum;
-  const double t = recentSum(recent_dtheta_, options_.lever_rate_window_s, &sum);
-  if (t > 0.0) *w = sum / t;
-  *window = t;
-}
-
 void Ekf::leverRate(Eigen::Vector3d* w, Eigen::Vector3d* w_var) const {
-  *w = w_ib_b_;
-  double window = 0.0;
-  averagedRate(w, &window);
-  *w_var = window > 0.0 ? Eigen::Vector3d(options_.noise.arw.cwiseAbs2() / window) : Eigen::Vector3d::Zero();
+  const ins::WindowMean m = recent_.meanRate(options_.lever_rate_window_s);
+  *w = m.duration > 0.0 ? m.mean : w_ib_b_;
+  *w_var = m.duration > 0.0 ? Eigen::Vector3d(options_.noise.arw.cwiseAbs2() / m.duration) : Eigen::Vector3d::Zero();
 }
 
 Eigen::Vector3d Ekf::accelerationN() const {
-  Eigen::Vector3d sum;
-  const double t = recentSum(recent_dv_, antenna::kAccelerationWindowS, &sum);
+  const ins::WindowMean f = recent_.meanSpecificForce(antenna::kAccelerationWindowS);
   // No IMU data yet (an epoch at the start): the acceleration is unknown, and the velocity gives
   // no information on the time offset (a_n = 0), rather than the -g of a zero specific force.
-  if (!(t > 0.0)) return Eigen::Vector3d::Zero();
+  if (!(f.duration > 0.0)) return Eigen::Vector3d::Zero();
   const NavState& nav = nominal_.nav;
-  const Eigen::Vector3d f_b = sum / t;
+  const Eigen::Vector3d& f_b = f.mean;
   return antenna::accelerationN(nav.q_n_b.toRotationMatrix(), f_b, geodesy::normalGravityNed(nav.p_llh.x(), nav.p_llh.z()),
                                 geodesy::earthRateNed(nav.p_llh.x()), geodesy::transportRateNed(nav.p_llh, nav.v_eb_n),
                                 nav.v_eb_n);

@@ -69,9 +69,7 @@ Measurement gnssMeasurement(const NavState& nav, const Eigen::Vector3d& w_ib_b,
     m.H.block<3, 3>(3, kAtt) = -skew(rot_n) + skew(w_ie_n) * skew(lever_n);
     m.H.block<3, 3>(3, kBg) = C * skew(p_b_a_b);
     m.H.block<3, 3>(3, kSg) = C * skew(p_b_a_b) * w_ib_b.asDiagonal();
-    const Eigen::Matrix3d CL = C * skew(p_b_a_b);
-    m.R.bottomRightCorner<3, 3>() = Eigen::Matrix3d((std_scale * epoch.vel_std_n).cwiseAbs2().asDiagonal()) +
-                                    CL * w_var.asDiagonal() * CL.transpose();
+    m.R.bottomRightCorner<3, 3>() = antenna::antennaVelocityCovarianceN(std_scale * epoch.vel_std_n, C, p_b_a_b, w_var);
   }
   if (cal != nullptr) addCalibration(nav, w_ib_b, p_b_a_b, epoch, with_velocity, *cal, m);
   return m;

@@ -47,10 +47,8 @@ GnssVelocityCalibFactor::GnssVelocityCalibFactor(
     const Eigen::Vector3d& w_var, const Eigen::Vector3d& p_b_a_b0, const Eigen::Quaterniond& q_n_b,
     const Eigen::Vector3d& a_n, double tau0)
     : v_gnss_(v_gnss_n), w_raw_(w_raw_b), a_n_(a_n), tau0_(tau0) {
-  const Eigen::Matrix3d CL = q_n_b.toRotationMatrix() * skew(p_b_a_b0);
-  const Eigen::Matrix3d R =
-      Eigen::Matrix3d(std_n.cwiseAbs2().asDiagonal()) + CL * w_var.asDiagonal() * CL.transpose();
-  sqrt_info_ = sqrtInformation<3>(R);
+  sqrt_info_ =
+      sqrtInformation<3>(antenna::antennaVelocityCovarianceN(std_n, q_n_b.toRotationMatrix(), p_b_a_b0, w_var));
 }
 
 bool GnssVelocityCalibFactor::Evaluate(double const* const* parameters, double* residuals,

@@ -35,10 +35,7 @@ GnssVelocityFactor::GnssVelocityFactor(const Eigen::Vector3d& v_gnss_n,
                                        const Eigen::Vector3d& w_var, const Eigen::Vector3d& p_b_a_b,
                                        const Eigen::Quaterniond& q_n_b)
     : v_gnss_(v_gnss_n), w_raw_(w_raw_b), lever_(p_b_a_b) {
-  const Eigen::Matrix3d CL = q_n_b.toRotationMatrix() * skew(p_b_a_b);
-  const Eigen::Matrix3d R =
-      Eigen::Matrix3d(std_n.cwiseAbs2().asDiagonal()) + CL * w_var.asDiagonal() * CL.transpose();
-  sqrt_info_ = sqrtInformation<3>(R);
+  sqrt_info_ = sqrtInformation<3>(antenna::antennaVelocityCovarianceN(std_n, q_n_b.toRotationMatrix(), p_b_a_b, w_var));
 }
 
 bool GnssVelocityFactor::Evaluate(double const* const* parameters, double* residuals,

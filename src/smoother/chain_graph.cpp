@@ -13,6 +13,7 @@
 #include "tandem/core/rotation.h"
 #include "tandem/geodesy/earth.h"
 #include "tandem/geodesy/gravity.h"
+#include "tandem/ins/recent_increments.h"
 #include "tandem/preint/imu_residual.h"
 
 namespace tandem::smoother {
@@ -176,22 +177,18 @@ void ChainGraph::addNhcFactors(ChainNode& prev, ChainNode& n, const IntervalData
 // The raw body rate averaged over the lever_rate_window_s that ends with pieces[k], as the filter's
 // ring buffer does (reaching back at most to the piece before the interval).
 factors::NhcLever ChainGraph::nhcLever(const IntervalData& interval, std::size_t k) const {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  double window = 0.0;
-  for (std::size_t i = k + 1; i-- > 0 && window < options_.lever_rate_window_s;) {
-    sum += interval.pieces[i].dtheta_b;
-    window += interval.pieces[i].dt;
+  ins::NewestFirstWindow window(options_.lever_rate_window_s);  // ins/recent_increments.h's window
+  for (std::size_t i = k + 1; i-- > 0;) {
+    if (window.add(interval.pieces[i].dtheta_b, interval.pieces[i].dt)) break;
   }
-  if (window < options_.lever_rate_window_s && interval.has_previous) {
-    sum += interval.previous.dtheta_b;
-    window += interval.previous.dt;
-  }
-  if (window <= 0.0) {
+  if (interval.has_previous) window.add(interval.previous.dtheta_b, interval.previous.dt);
+  const ins::WindowMean w = window.mean();
+  if (w.duration <= 0.0) {
     return factors::NhcLever(options_.nhc_std, options_.nhc_p_b_c_b, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                              options_.nhc_R_v_b);
   }
-  return factors::NhcLever(options_.nhc_std, options_.nhc_p_b_c_b, sum / window,
-                           options_.noise.arw.cwiseAbs2() / window, options_.nhc_R_v_b);
+  return factors::NhcLever(options_.nhc_std, options_.nhc_p_b_c_b, w.mean,
+                           options_.noise.arw.cwiseAbs2() / w.duration, options_.nhc_R_v_b);
 }
 
 void ChainGraph::reintegrateInstants(ChainNode& n, const preint::SensorVector& sensors) {

@@ -1,11 +1,11 @@
 #include "tandem/smoother/node_schedule.h"
 
 #include <algorithm>
-#include <deque>
 
 #include "tandem/core/antenna_model.h"
 #include "tandem/core/assert.h"
 #include "tandem/imu/imu_conversion.h"
+#include "tandem/ins/recent_increments.h"
 
 namespace tandem::smoother {
 namespace {
@@ -81,35 +81,19 @@ NodeSchedule buildSchedule(const imu::ImuLog& log, const std::vector<GnssEpoch>&
   for (const NodeSpec& n : out.nodes) out.gnss_nodes += n.gnss_index >= 0 ? 1 : 0;
   out.intervals.resize(out.nodes.size() - 1);
 
-  struct RawPiece {
-    Eigen::Vector3d dtheta, dv;
-    double dt;
-  };
-  std::deque<RawPiece> recent;  // raw increments, newest first
+  ins::RecentIncrements recent(std::max(options.lever_rate_window_s, kForceWindowS));  // the raw pieces
   std::size_t next_node = 1;
   IntervalData* current = out.intervals.empty() ? &out.tail : &out.intervals[0];
   bool have_prev = false;
   imu::ImuSample prev;
   const auto closeAt = [&](std::size_t node_index) {
     NodeSpec& n = out.nodes[node_index];
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    double window = 0.0;
-    for (const RawPiece& r : recent) {
-      if (window >= options.lever_rate_window_s) break;
-      sum += r.dtheta;
-      window += r.dt;
-    }
-    if (window > 0.0) n.w_raw_b = sum / window;
+    const ins::WindowMean w = recent.meanRate(options.lever_rate_window_s);
+    if (w.duration > 0.0) n.w_raw_b = w.mean;
     // The specific force for the calibration's acceleration term: a longer window (vibration).
-    Eigen::Vector3d sum_dv = Eigen::Vector3d::Zero();
-    double force_window = 0.0;
-    for (const RawPiece& r : recent) {
-      if (force_window >= kForceWindowS) break;
-      sum_dv += r.dv;
-      force_window += r.dt;
-    }
-    if (force_window > 0.0) n.f_raw_b = sum_dv / force_window;
-    n.rate_window_s = window;
+    const ins::WindowMean f = recent.meanSpecificForce(kForceWindowS);
+    if (f.duration > 0.0) n.f_raw_b = f.mean;
+    n.rate_window_s = w.duration;
   };
   const auto add = [&](const imu::ImuSample& piece, bool output) {
     if (current->pieces.empty() && have_prev) {
@@ -118,8 +102,7 @@ NodeSchedule buildSchedule(const imu::ImuLog& log, const std::vector<GnssEpoch>&
     }
     current->pieces.push_back(piece);
     current->output_at_end.push_back(output ? 1 : 0);
-    recent.push_front(RawPiece{piece.dtheta_b, piece.dv_b, piece.dt});
-    if (recent.size() > 256) recent.pop_back();
+    recent.add(piece);
     prev = piece;
     have_prev = true;
     while (next_node < out.nodes.size() && out.nodes[next_node].t == piece.t) {

@@ -101,6 +101,16 @@ inline Eigen::Vector3d antennaVelocityN(const Eigen::Matrix3d& C, const Eigen::V
   return antennaVelocityN(C, v_n, w_b, w_ie_n, l_b) - delta * a_n;
 }
 
+// The antenna velocity's measurement covariance: the receiver's (std_n per NED axis) plus the noise of
+// the averaged body rate w in the lever-arm term C (w x l), w_var per body axis [rad^2/s^2]:
+//   R_v = diag(std_n^2) + C [l x] diag(w_var) [l x]^T C^T.
+// The filter's R_v and the smoother's GNSS velocity factors' (one model).
+inline Eigen::Matrix3d antennaVelocityCovarianceN(const Eigen::Vector3d& std_n, const Eigen::Matrix3d& C,
+                                                  const Eigen::Vector3d& p_b_a_b, const Eigen::Vector3d& w_var) {
+  const Eigen::Matrix3d CL = C * skew(p_b_a_b);
+  return Eigen::Matrix3d(std_n.cwiseAbs2().asDiagonal()) + CL * w_var.asDiagonal() * CL.transpose();
+}
+
 // Its Jacobians in l and delta (in v: I; in phi and the gyro errors: as without
 // calibration, factors::GnssVelocityFactor): dv_a/dl = C [w x] - [w_ie x] C, dv_a/ddelta = -a_n.
 inline Eigen::Matrix3d antennaVelocityJacobianLever(const Eigen::Matrix3d& C,

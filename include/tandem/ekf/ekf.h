@@ -21,6 +21,7 @@
 #include "tandem/imu/imu_model.h"
 #include "tandem/imu/imu_sample.h"
 #include "tandem/ins/measurement_options.h"
+#include "tandem/ins/recent_increments.h"
 #include "tandem/ins/static_detector.h"
 #include "tandem/ins/strapdown.h"
 
@@ -124,16 +125,8 @@ class Ekf {
   StateMatrix P_;
   Transition transition_;
   Eigen::Vector3d w_ib_b_ = Eigen::Vector3d::Zero();
-  // Recent compensated increments for the averaged lever-arm rate (ring buffer).
-  static constexpr int kRateRing = 64;
-  std::array<Eigen::Vector3d, kRateRing> recent_dtheta_{};
-  std::array<double, kRateRing> recent_dt_{};
-  std::array<Eigen::Vector3d, kRateRing> recent_dv_{};
-  int recent_count_ = 0;
-  int recent_head_ = 0;
-  // The sum of the newest ring entries of `values` covering window_s (or all there are); returns their duration.
-  double recentSum(const std::array<Eigen::Vector3d, kRateRing>& values, double window_s, Eigen::Vector3d* sum) const;
-  void averagedRate(Eigen::Vector3d* w, double* window) const;
+  // The compensated steps of the lever-arm rate and acceleration windows.
+  ins::RecentIncrements recent_;
   // The averaged rate for a lever-arm term and its white-noise variance ARW^2 / window.
   void leverRate(Eigen::Vector3d* w, Eigen::Vector3d* w_var) const;
   int consecutive_rejections_ = 0;
