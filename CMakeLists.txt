@@ -43,7 +43,7 @@ if(TANDEM_BUILD_TESTS)
 endif()
 
 # Modules in dependency order (each one may only use modules listed before it).
-set(TANDEM_MODULES core geodesy imu ins calib ekf preint factors smoother sim io eval)
+set(TANDEM_MODULES core geodesy imu ins calib ekf preint factors smoother sim io config eval)
 foreach(module ${TANDEM_MODULES})
   add_subdirectory(src/${module})
 endforeach()

@@ -10,7 +10,7 @@ add_library(tandem_apps_lib STATIC
   commands/calib_command.cpp commands/smoother_estimators.cpp commands/calibration_outputs.cpp
   commands/python_script.cpp)
 target_include_directories(tandem_apps_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tandem_apps_lib PUBLIC tandem::ekf tandem::smoother tandem::io tandem::sim tandem::eval
+target_link_libraries(tandem_apps_lib PUBLIC tandem::ekf tandem::smoother tandem::config tandem::sim tandem::eval
                                              tandem::calib)
 target_compile_options(tandem_apps_lib PRIVATE -Wall -Wextra)
 # Where the CLI finds scripts/plot_*.py (TANDEM_SCRIPTS_DIR in the environment overrides it).

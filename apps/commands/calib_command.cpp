@@ -13,7 +13,7 @@
 #include "tandem/calib/segments.h"
 #include "tandem/core/units.h"
 #include "tandem/imu/imu_conversion.h"
-#include "tandem/io/calib_io.h"
+#include "tandem/config/calib_io.h"
 #include "tandem/io/imu_reader.h"
 
 namespace tandem::app {
@@ -76,9 +76,9 @@ void printReport(const Loaded& l, const CalibInput& in, std::ostream& out) {
   out << "\n";
 }
 
-io::CalibSource sourceOf(const CalibInput& in, const Loaded& l, std::optional<double> lat,
+config::CalibSource sourceOf(const CalibInput& in, const Loaded& l, std::optional<double> lat,
                          double h) {
-  io::CalibSource s;
+  config::CalibSource s;
   s.file = in.file;
   s.format = in.format;
   s.rate_hz = l.rate_hz;
@@ -151,7 +151,7 @@ int calibAllanCommand(const CalibAllanOptions& o, std::ostream& out, std::ostrea
     err << "tandem calib allan: " << yaml.error().message << "\n";
     return 1;
   }
-  if (Status s = io::writeAllanReport(o.input.out_dir, sourceOf(o.input, l, std::nullopt, 0.0),
+  if (Status s = config::writeAllanReport(o.input.out_dir, sourceOf(o.input, l, std::nullopt, 0.0),
                                       curves, fit);
       !s) {
     err << "tandem calib allan: " << s.error().message << "\n";
@@ -217,8 +217,8 @@ int calibRateTableCommand(const CalibRateTableOptions& o, std::ostream& out, std
   if (!result) return fail(o.input.file + ": " + result.error().message);
   auto path = outputPath(o.input.out_dir, "rate_table.yaml", {o.input.file});
   if (!path) return fail(path.error().message);
-  const io::CalibSource source = sourceOf(o.input, loaded.value(), options.lat, 0.0);
-  if (Status s = io::writeRateTableReport(path.value(), source, result.value(), options.direction);
+  const config::CalibSource source = sourceOf(o.input, loaded.value(), options.lat, 0.0);
+  if (Status s = config::writeRateTableReport(path.value(), source, result.value(), options.direction);
       !s) {
     return fail(s.error().message);
   }
@@ -253,14 +253,14 @@ int calibMultiPositionCommand(const CalibMultiPositionOptions& o, std::ostream& 
   if (!result) return fail(o.input.file + ": " + result.error().message);
   auto path = outputPath(o.input.out_dir, "multi_position.yaml", {o.input.file});
   if (!path) return fail(path.error().message);
-  std::optional<io::InRunInstability> in_run;
+  std::optional<config::InRunInstability> in_run;
   if (!o.allan_yaml.empty()) {
-    auto read = io::readAllanInstability(o.allan_yaml);
+    auto read = config::readAllanInstability(o.allan_yaml);
     if (!read) return fail("--allan: " + read.error().message);
     in_run = read.value();
   }
-  const io::CalibSource source = sourceOf(o.input, loaded.value(), options.lat, options.h);
-  if (Status s = io::writeMultiPositionReport(path.value(), source, result.value(), in_run); !s) {
+  const config::CalibSource source = sourceOf(o.input, loaded.value(), options.lat, options.h);
+  if (Status s = config::writeMultiPositionReport(path.value(), source, result.value(), in_run); !s) {
     return fail(s.error().message);
   }
   const calib::MultiPositionResult& r = result.value();

@@ -13,7 +13,7 @@ namespace {
 
 // The ZYX angles of R_v_b and their std from the covariance of mu (R = R_v_b Exp(-mu)):
 // J P_mu J^T, J = d rpy(R_v_b Exp(-mu)) / d mu (numerical).
-void setMounting(const Eigen::Matrix3d& R_v_b, const Eigen::Matrix3d& P_mu, io::CalibrationEstimates& e) {
+void setMounting(const Eigen::Matrix3d& R_v_b, const Eigen::Matrix3d& P_mu, config::CalibrationEstimates& e) {
   e.mounting_rpy = eulerFromDcm(R_v_b);
   Eigen::Matrix3d J;
   for (int k = 0; k < 3; ++k) {
@@ -27,8 +27,8 @@ void setMounting(const Eigen::Matrix3d& R_v_b, const Eigen::Matrix3d& P_mu, io::
 
 }  // namespace
 
-io::CalibrationEstimates batchCalibrationEstimates(const smoother::CalibrationResult& c) {
-  io::CalibrationEstimates e;
+config::CalibrationEstimates batchCalibrationEstimates(const smoother::CalibrationResult& c) {
+  config::CalibrationEstimates e;
   e.estimator = "batch";
   if (c.time_offset) {
     e.time_offset_s = c.time_offset_s;
@@ -48,12 +48,12 @@ io::CalibrationEstimates batchCalibrationEstimates(const smoother::CalibrationRe
   return e;
 }
 
-io::CalibrationEstimates filterCalibrationEstimates(const ekf::Ekf& filter, double configured_time_offset_s) {
+config::CalibrationEstimates filterCalibrationEstimates(const ekf::Ekf& filter, double configured_time_offset_s) {
   const ekf::CalibrationLayout& layout = filter.calibrationLayout();
   const ekf::CalibrationStateOptions& o = filter.options().calibrate;
   const ekf::CalibrationValues v = filter.calibration();
   const ekf::CalMatrix& P = filter.calibrationCovariance();
-  io::CalibrationEstimates e;
+  config::CalibrationEstimates e;
   e.estimator = "ekf";
   e.time_offset_prior_s = configured_time_offset_s;
   if (layout.time_offset >= 0) {
@@ -73,7 +73,7 @@ io::CalibrationEstimates filterCalibrationEstimates(const ekf::Ekf& filter, doub
   return e;
 }
 
-std::string calibrationSummary(const io::CalibrationEstimates& e) {
+std::string calibrationSummary(const config::CalibrationEstimates& e) {
   std::ostringstream s;
   s.precision(4);
   s << "calibration (" << e.estimator << "):";
@@ -82,7 +82,7 @@ std::string calibrationSummary(const io::CalibrationEstimates& e) {
     const double prior_sd = e.time_offset_prior_std_s.value_or(NAN);
     s << " time offset " << *e.time_offset_s << " s +- " << sd << " (moved " << *e.time_offset_s - e.time_offset_prior_s
       << " s from the prior " << e.time_offset_prior_s << " +- " << prior_sd << ", "
-      << io::observabilityNote(sd, prior_sd) << ")";
+      << config::observabilityNote(sd, prior_sd) << ")";
   }
   if (e.lever_arm_m) {
     const Eigen::Vector3d sd = e.lever_arm_std_m.value_or(Eigen::Vector3d::Constant(NAN));
@@ -96,9 +96,9 @@ std::string calibrationSummary(const io::CalibrationEstimates& e) {
     vec(moved);
     s << " m from the prior ";
     vec(e.lever_arm_prior_m);
-    s << " +- " << e.lever_arm_prior_std_m << "; x/y/z " << io::observabilityNote(sd.x(), e.lever_arm_prior_std_m)
-      << "/" << io::observabilityNote(sd.y(), e.lever_arm_prior_std_m) << "/"
-      << io::observabilityNote(sd.z(), e.lever_arm_prior_std_m) << ")";
+    s << " +- " << e.lever_arm_prior_std_m << "; x/y/z " << config::observabilityNote(sd.x(), e.lever_arm_prior_std_m)
+      << "/" << config::observabilityNote(sd.y(), e.lever_arm_prior_std_m) << "/"
+      << config::observabilityNote(sd.z(), e.lever_arm_prior_std_m) << ")";
   }
   if (e.mounting_rpy) {
     const double deg = units::kRadToDeg;
@@ -109,7 +109,7 @@ std::string calibrationSummary(const io::CalibrationEstimates& e) {
       << rpy.z() << "] deg +- [" << sd.x() << ", " << sd.y() << ", " << sd.z() << "] (prior [" << prior.x() << ", "
       << prior.y() << ", " << prior.z() << "] +- " << e.mounting_prior_std * deg << "; roll/pitch/yaw ";
     for (int k = 0; k < 3; ++k) {
-      s << (k ? "/" : "") << io::observabilityNote(sd[k] / deg, e.mounting_prior_std);
+      s << (k ? "/" : "") << config::observabilityNote(sd[k] / deg, e.mounting_prior_std);
     }
     s << ")";
   }
@@ -127,10 +127,10 @@ std::string calibrationSummary(const smoother::CalibrationResult& c, int passes)
 }
 
 // calibration.yaml and calibrated_config.yaml: both or neither.
-Status writeCalibrationOutputs(const io::RunConfig& config, const io::CalibrationEstimates& e,
+Status writeCalibrationOutputs(const config::RunConfig& config, const config::CalibrationEstimates& e,
                                const std::string& calibration_path, const std::string& calibrated_config_path) {
-  if (Status st = io::writeRunConfig(calibrated_config_path, io::calibratedConfig(config, e)); !st) return st;
-  if (Status st = io::writeCalibrationFile(calibration_path, e); !st) {
+  if (Status st = config::writeRunConfig(calibrated_config_path, config::calibratedConfig(config, e)); !st) return st;
+  if (Status st = config::writeCalibrationFile(calibration_path, e); !st) {
     std::error_code ignored;
     std::filesystem::remove(calibrated_config_path, ignored);
     return st;
@@ -138,7 +138,7 @@ Status writeCalibrationOutputs(const io::RunConfig& config, const io::Calibratio
   return Ok{};
 }
 
-Status writeCalibrationOutputs(const io::RunConfig& config, const smoother::CalibrationResult& c,
+Status writeCalibrationOutputs(const config::RunConfig& config, const smoother::CalibrationResult& c,
                                const SmootherOutputs& outputs) {
   if (!c.covariance_ok) {
     return Error{"batch: the calibration's covariance (ceres::Covariance) failed: calibration.yaml not written"};

@@ -59,7 +59,7 @@ std::string outageSpecText(const CompareOptions& o) {
 
 Result<CompareCase> loadCompareCase(const std::string& config_path, const std::string& periodic_outages,
                                     const std::vector<std::string>& outages_at) {
-  auto config = io::loadRunConfig(config_path);
+  auto config = config::loadRunConfig(config_path);
   if (!config) return config.error();
   if (!config.value().gnss) return fileError(config_path, 0, "compare needs a gnss section");
   auto inputs = loadInputs(config.value());

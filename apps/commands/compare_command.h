@@ -10,7 +10,7 @@
 #include "commands/inputs.h"
 #include "tandem/core/result.h"
 #include "tandem/eval/metrics.h"
-#include "tandem/io/config.h"
+#include "tandem/config/config.h"
 
 namespace tandem::app {
 
@@ -31,7 +31,7 @@ int compareCommand(const CompareOptions& options, std::ostream& out, std::ostrea
 // The pieces of the command, in the order it runs them (also used by `tandem
 // outage` and the tests).
 struct CompareCase {
-  io::RunConfig config;
+  config::RunConfig config;
   RunInputs inputs;                      // GNSS: the epochs kept (given to every estimator)
   std::vector<GnssEpoch> all_gnss;       // as read
   std::vector<GnssEpoch> withheld;

@@ -17,12 +17,12 @@
 #include "commands/inputs.h"
 #include "tandem/core/result.h"
 #include "tandem/eval/estimate.h"
-#include "tandem/io/config.h"
+#include "tandem/config/config.h"
 
 namespace tandem::app {
 
 struct EstimatorContext {
-  const io::RunConfig& config;
+  const config::RunConfig& config;
   const RunInputs& inputs;       // GNSS: the kept epochs only
   const FilterSetup& setup;      // the filter's initial state and options (the common start)
   bool keep_covariance = true;   // false: states only (the outage study)

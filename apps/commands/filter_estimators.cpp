@@ -14,8 +14,8 @@
 #include "tandem/imu/imu_conversion.h"
 #include "tandem/imu/imu_model.h"
 #include "tandem/ins/alignment.h"
-#include "tandem/io/calibration_config.h"
-#include "tandem/io/config.h"
+#include "tandem/config/calibration_config.h"
+#include "tandem/config/config.h"
 #include "tandem/io/table_writer.h"
 #include "tandem/io/trajectory_io.h"
 
@@ -23,7 +23,7 @@ namespace tandem::app {
 namespace {
 
 // The configured initial sensor errors (initial.gyro_bias_deg_h, ...): the prior mean.
-imu::SensorErrors initialSensors(const io::InitialConfig& ini) {
+imu::SensorErrors initialSensors(const config::InitialConfig& ini) {
   imu::SensorErrors s;
   s.gyro_bias = ini.gyro_bias;
   s.accel_bias = ini.accel_bias;
@@ -32,9 +32,9 @@ imu::SensorErrors initialSensors(const io::InitialConfig& ini) {
   return s;
 }
 
-Result<FilterSetup> initialFilterState(const io::RunConfig& config, const RunInputs& inputs) {
-  const io::InitialConfig& ini = config.initial;
-  const io::EkfConfig& ekf_config = config.ekf;
+Result<FilterSetup> initialFilterState(const config::RunConfig& config, const RunInputs& inputs) {
+  const config::InitialConfig& ini = config.initial;
+  const config::EkfConfig& ekf_config = config.ekf;
   FilterSetup start;
   Eigen::Vector3d rpy_std = ini.rpy_std;
   start.state.sensors = initialSensors(ini);
@@ -187,7 +187,7 @@ Status smoothedHealth(const ekf::SmoothedEpoch& e) {
 
 }  // namespace
 
-Result<FilterSetup> insSetup(const io::RunConfig& config, const RunInputs& inputs) {
+Result<FilterSetup> insSetup(const config::RunConfig& config, const RunInputs& inputs) {
   if (config.gnss) return filterSetup(config, inputs);
   auto nav = initialState(config, inputs);
   if (!nav) return nav.error();
@@ -198,13 +198,13 @@ Result<FilterSetup> insSetup(const io::RunConfig& config, const RunInputs& input
   return setup;
 }
 
-Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& inputs) {
+Result<FilterSetup> filterSetup(const config::RunConfig& config, const RunInputs& inputs) {
   if (!config.gnss) return fileError(config.source_path, 0, "ekf/rts need a gnss section");
   auto start = initialFilterState(config, inputs);
   if (!start) return start.error();
   FilterSetup setup = std::move(start).value();
   ekf::EkfOptions& options = setup.options;
-  const io::EkfConfig& c = config.ekf;
+  const config::EkfConfig& c = config.ekf;
   options.mode = c.mode == "feedforward" ? ekf::EkfOptions::Mode::kFeedforward : ekf::EkfOptions::Mode::kFeedback;
   options.noise = config.imu.noise;
   options.p_b_a_b = config.gnss->p_b_a_b;
@@ -228,7 +228,7 @@ Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& in
   options.static_detector.accel_std = c.static_accel_std;
   options.static_detector.max_rate = c.static_max_rate;
   setup.time_offset0 = config.imu.time_offset_s;
-  const io::CalibrateConfig& cal = config.calibrate;
+  const config::CalibrateConfig& cal = config.calibrate;
   options.calibrate.time_offset = cal.time_offset;
   options.calibrate.lever_arm = cal.lever_arm;
   options.calibrate.time_offset_std = cal.time_offset_std;
@@ -240,7 +240,7 @@ Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& in
 
 namespace {
 
-Status runRecalibrated(const io::RunConfig& config, const RunInputs& inputs, const io::CalibrationEstimates& estimates,
+Status runRecalibrated(const config::RunConfig& config, const RunInputs& inputs, const config::CalibrationEstimates& estimates,
                        RtsForward& rts) {
   auto run = recalibratedRun(config, inputs, estimates);
   if (!run) return run.error();
@@ -255,10 +255,10 @@ Status runRecalibrated(const io::RunConfig& config, const RunInputs& inputs, con
 
 }  // namespace
 
-Result<RecalibratedRun> recalibratedRun(const io::RunConfig& config, const RunInputs& inputs,
-                                        const io::CalibrationEstimates& estimates) {
+Result<RecalibratedRun> recalibratedRun(const config::RunConfig& config, const RunInputs& inputs,
+                                        const config::CalibrationEstimates& estimates) {
   RecalibratedRun run;
-  run.config = io::calibratedConfig(config, estimates);
+  run.config = config::calibratedConfig(config, estimates);
   run.inputs = inputs;
   // The readers shifted the IMU stamps by the configured offset; shift them on by the estimate's change.
   const double shift = run.config.imu.time_offset_s - config.imu.time_offset_s;
@@ -292,7 +292,7 @@ std::string filterSummaryText(const ekf::FilterRunSummary& summary, bool nhc) {
   return out.str();
 }
 
-Status runFilterEstimators(const io::RunConfig& config, const RunInputs& inputs, const FilterOutputs& outputs,
+Status runFilterEstimators(const config::RunConfig& config, const RunInputs& inputs, const FilterOutputs& outputs,
                            std::ostream& out) {
   auto setup = filterSetup(config, inputs);
   if (!setup) return setup.error();
@@ -338,7 +338,7 @@ Status runFilterEstimators(const io::RunConfig& config, const RunInputs& inputs,
   out << "ekf: " << filterSummaryText(summary, options.nhc) << " (" << t_forward << " s)\n";
   RtsForward second;  // with calibration states: the RTS pass's own forward run
   if (calibrating) {
-    const io::CalibrationEstimates estimates = filterCalibrationEstimates(filter, config.imu.time_offset_s);
+    const config::CalibrationEstimates estimates = filterCalibrationEstimates(filter, config.imu.time_offset_s);
     out << calibrationSummary(estimates) << "\n";
     if (!outputs.calibration_path.empty()) {
       if (Status st = writeCalibrationOutputs(config, estimates, outputs.calibration_path,

@@ -13,8 +13,8 @@
 #include "tandem/ekf/ekf.h"
 #include "tandem/ekf/filter_run.h"
 #include "tandem/eval/estimate.h"
-#include "tandem/io/calibration_config.h"
-#include "tandem/io/config.h"
+#include "tandem/config/calibration_config.h"
+#include "tandem/config/config.h"
 
 namespace tandem::app {
 
@@ -27,10 +27,10 @@ struct FilterSetup {
   bool heading_converged = true;  // false: started with a wide heading std (the log never showed it)
   double time_offset0 = 0.0;      // the config's imu.time_offset_s (the calibration states' origin) [s]
 };
-Result<FilterSetup> filterSetup(const io::RunConfig& config, const RunInputs& inputs);
+Result<FilterSetup> filterSetup(const config::RunConfig& config, const RunInputs& inputs);
 // The start of the free-inertial `ins`: the filter's (aligned, sensors compensated) with a gnss section,
 // else the config's initial state (attitude required).
-Result<FilterSetup> insSetup(const io::RunConfig& config, const RunInputs& inputs);
+Result<FilterSetup> insSetup(const config::RunConfig& config, const RunInputs& inputs);
 
 struct FilterOutputs {
   std::string ekf_path;  // "" = not wanted
@@ -44,14 +44,14 @@ struct FilterOutputs {
 // A run on the calibrated config (the IMU log shifted by the estimated offset's change, the
 // estimated lever arm), without calibration states: the RTS pass of a calibrating filter.
 struct RecalibratedRun {
-  io::RunConfig config;
+  config::RunConfig config;
   RunInputs inputs;
   FilterSetup setup;
 };
-Result<RecalibratedRun> recalibratedRun(const io::RunConfig& config, const RunInputs& inputs,
-                                        const io::CalibrationEstimates& estimates);
+Result<RecalibratedRun> recalibratedRun(const config::RunConfig& config, const RunInputs& inputs,
+                                        const config::CalibrationEstimates& estimates);
 
-Status runFilterEstimators(const io::RunConfig& config, const RunInputs& inputs, const FilterOutputs& outputs,
+Status runFilterEstimators(const config::RunConfig& config, const RunInputs& inputs, const FilterOutputs& outputs,
                            std::ostream& out);
 
 struct FilterRunRequest {
@@ -61,7 +61,7 @@ struct FilterRunRequest {
   std::function<void(double)> progress;  // fraction of the forward run done (may be empty)
   // The run config: needed by rts when the filter estimates calibration states (its pass smooths a
   // second forward run on the calibrated config, recalibratedRun).
-  const io::RunConfig* config = nullptr;
+  const config::RunConfig* config = nullptr;
 };
 
 struct FilterRunResult {
@@ -72,7 +72,7 @@ struct FilterRunResult {
   double backward_s = 0.0;           // of the RTS pass [s]
   std::size_t rts_failed_steps = 0;  // updates with a non-positive-definite prior (RtsRecorder::smooth)
   std::vector<Timestamp> gnss_used;  // every GNSS epoch the filter processed (accepted or not)
-  std::optional<io::CalibrationEstimates> calibration;  // the filter's, with calibration states
+  std::optional<config::CalibrationEstimates> calibration;  // the filter's, with calibration states
 };
 
 // One forward run (and the RTS pass on it when asked), in memory.

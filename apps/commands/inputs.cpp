@@ -20,7 +20,7 @@ std::string seconds(Timestamp t) {
 }
 
 // The GNSS epochs inside the IMU log's span [first start, last end]; the others are dropped (warned).
-Status keepOverlap(const io::RunConfig& config, RunInputs& in) {
+Status keepOverlap(const config::RunConfig& config, RunInputs& in) {
   const Timestamp imu_start = in.imu.front().t.plusSeconds(-in.imu.front().dt);
   const Timestamp imu_end = in.imu.back().t;
   const std::string imu_span = "[" + seconds(imu_start) + ", " + seconds(imu_end) + "] s";
@@ -44,9 +44,9 @@ Status keepOverlap(const io::RunConfig& config, RunInputs& in) {
 
 }  // namespace
 
-Result<RunInputs> loadInputs(const io::RunConfig& config) {
+Result<RunInputs> loadInputs(const config::RunConfig& config) {
   RunInputs in;
-  if (config.imu.format == io::ImuConfig::Format::kRates) {
+  if (config.imu.format == config::ImuConfig::Format::kRates) {
     auto rates = io::readImuRatesCsv(config.imu.file, config.imu.rate_hz, &in.imu_report);
     if (!rates) return rates.error();
     in.imu = imu::incrementsFromRates(rates.value());
@@ -76,7 +76,7 @@ Result<RunInputs> loadInputs(const io::RunConfig& config) {
   in.warnings = plausible.warnings;
 
   if (config.gnss) {
-    auto epochs = config.gnss->format == io::GnssConfig::Format::kRtklib
+    auto epochs = config.gnss->format == config::GnssConfig::Format::kRtklib
                       ? io::readRtklibPos(config.gnss->file, &in.gnss_report)
                       : io::readGnssI2nav(config.gnss->file, &in.gnss_report);
     if (!epochs) return epochs.error();
@@ -86,8 +86,8 @@ Result<RunInputs> loadInputs(const io::RunConfig& config) {
   return in;
 }
 
-Result<NavState> initialState(const io::RunConfig& config, const RunInputs& inputs) {
-  const io::InitialConfig& ini = config.initial;
+Result<NavState> initialState(const config::RunConfig& config, const RunInputs& inputs) {
+  const config::InitialConfig& ini = config.initial;
   const GnssEpoch* first_gnss = inputs.gnss.empty() ? nullptr : &inputs.gnss.front();
   NavState s;
   if (ini.time_s) {

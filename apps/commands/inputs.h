@@ -10,7 +10,7 @@
 #include "tandem/core/result.h"
 #include "tandem/eval/outages.h"
 #include "tandem/imu/imu_sample.h"
-#include "tandem/io/config.h"
+#include "tandem/config/config.h"
 #include "tandem/io/read_report.h"
 
 namespace tandem::app {
@@ -27,12 +27,12 @@ struct RunInputs {
 // Errors (bad input) when the IMU values cannot be in the documented units, when the IMU log is empty after
 // end_time_s, and when no GNSS epoch falls inside the IMU log; GNSS epochs outside the IMU log are warned
 // about (kept: they set the outage schedule's origin and serve as reference; no estimator uses them).
-Result<RunInputs> loadInputs(const io::RunConfig& config);
+Result<RunInputs> loadInputs(const config::RunConfig& config);
 
 // The initial state from the config; missing position/time come from the first
 // GNSS epoch, missing velocity from its GNSS velocity. Attitude must be given
 // (alignment is the filter's job).
-Result<NavState> initialState(const io::RunConfig& config, const RunInputs& inputs);
+Result<NavState> initialState(const config::RunConfig& config, const RunInputs& inputs);
 
 // Removes the GNSS epochs inside any outage from inputs.gnss (every estimator
 // sees only what is left) and returns them.

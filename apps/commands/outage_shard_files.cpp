@@ -9,7 +9,7 @@
 #include "commands/outage_study_outputs.h"
 #include "commands/output_paths.h"
 #include "tandem/eval/json_text.h"
-#include "tandem/io/flat_document.h"
+#include "tandem/config/flat_document.h"
 #include "tandem/io/text_file.h"
 
 namespace tandem::app {
@@ -46,7 +46,7 @@ std::vector<std::string> splitCsv(const std::string& line) {
 
 // One manifest field as T; false when it is missing or malformed.
 template <typename T>
-bool field(const io::FlatDocument& doc, const char* key, T* value) {
+bool field(const config::FlatDocument& doc, const char* key, T* value) {
   const auto it = doc.scalars.find(key);
   if (it == doc.scalars.end()) return false;
   if constexpr (std::is_same_v<T, std::string>) {
@@ -59,9 +59,9 @@ bool field(const io::FlatDocument& doc, const char* key, T* value) {
 
 Result<ShardManifest> readManifest(const std::string& path) {
   const auto bad = [&](const std::string& what) { return fileError(path, 0, what); };
-  auto doc = io::readFlatDocument(path);
+  auto doc = config::readFlatDocument(path);
   if (!doc) return bad("not a shard manifest (" + doc.error().message + ")");
-  const io::FlatDocument& root = doc.value();
+  const config::FlatDocument& root = doc.value();
   std::string format;
   if (!field(root, "format", &format) || format != kFormat) {
     return bad(std::string("not a shard manifest (expected \"format\": \"") + kFormat + "\")");

@@ -13,7 +13,7 @@
 #include "tandem/core/rotation.h"
 #include "tandem/core/units.h"
 #include "tandem/eval/outages.h"
-#include "tandem/io/config.h"
+#include "tandem/config/config.h"
 #include "tandem/io/trajectory_io.h"
 
 namespace tandem::app {
@@ -30,7 +30,7 @@ void printReport(const std::string& what, const io::ReadReport& r, std::ostream&
 }
 
 // The same `ins` as compare's (runFreeInertial from insSetup), written as CSV.
-Status runIns(const io::RunConfig& config, const RunInputs& inputs, const std::string& path, std::ostream& out) {
+Status runIns(const config::RunConfig& config, const RunInputs& inputs, const std::string& path, std::ostream& out) {
   auto setup = insSetup(config, inputs);
   if (!setup) return setup.error();
   auto ins = runFreeInertial(setup.value(), inputs, nullptr, "");
@@ -87,10 +87,10 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
   auto names = resolveEstimators(options.estimators, {"gnss"});
   if (!names) return fail(2, names.error().message);
   const std::vector<std::string>& estimators = names.value();
-  auto config = io::loadRunConfig(options.config_path);
+  auto config = config::loadRunConfig(options.config_path);
   if (!config) return fail(1, config.error().message);
   // loadRunConfig checked every section before any data is read (a typo under smoother: fails -e ekf too).
-  const io::CalibrateConfig& calibrate_config = config.value().calibrate;
+  const config::CalibrateConfig& calibrate_config = config.value().calibrate;
   if (Status st = eval::checkOutageSpecs(options.periodic_outages, options.outages_at); !st) {
     return fail(2, st.error().message);
   }

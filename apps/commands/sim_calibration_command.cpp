@@ -65,11 +65,11 @@ std::string input(const CalibInput& in) {
 
 std::string CalibInvocation::commandLine() const {
   switch (kind) {
-    case io::ScenarioKind::kRateTable:
+    case config::ScenarioKind::kRateTable:
       return "tandem calib rate-table " + input(rate_table.input) + " --rates " +
              rate_table.rates + " --axis " + rate_table.axis + " --table-axis " +
              rate_table.table_axis + " --lat-deg " + num(*rate_table.lat_deg);
-    case io::ScenarioKind::kMultiPosition:
+    case config::ScenarioKind::kMultiPosition:
       return "tandem calib multi-position " + input(multi_position.input) + " --positions " +
              quoted(multi_position.positions) + " --lat-deg " + num(*multi_position.lat_deg) +
              " --h-m " + num(multi_position.h_m);
@@ -80,13 +80,13 @@ std::string CalibInvocation::commandLine() const {
 
 int CalibInvocation::run(std::ostream& out, std::ostream& err) const {
   switch (kind) {
-    case io::ScenarioKind::kRateTable: return calibRateTableCommand(rate_table, out, err);
-    case io::ScenarioKind::kMultiPosition: return calibMultiPositionCommand(multi_position, out, err);
+    case config::ScenarioKind::kRateTable: return calibRateTableCommand(rate_table, out, err);
+    case config::ScenarioKind::kMultiPosition: return calibMultiPositionCommand(multi_position, out, err);
     default: return calibAllanCommand(allan, out, err);
   }
 }
 
-CalibInvocation calibInvocation(const io::CalibScenario& scenario, const sim::CalibrationLog& log,
+CalibInvocation calibInvocation(const config::CalibScenario& scenario, const sim::CalibrationLog& log,
                                 const std::string& imu_path, const std::string& calib_out_dir) {
   const sim::LogCommon& c = scenario.common();
   CalibInput in;
@@ -113,12 +113,12 @@ int simCalibrationCommand(const SimOptions& options, std::ostream& out, std::ost
     err << "tandem sim: " << what << "\n";
     return 1;
   };
-  auto scenario = io::loadCalibScenario(options.scenario_path);
+  auto scenario = config::loadCalibScenario(options.scenario_path);
   if (!scenario) return fail(scenario.error().message);
-  const io::CalibScenario& s = scenario.value();
-  const sim::CalibrationLog log = s.kind == io::ScenarioKind::kRateTable
+  const config::CalibScenario& s = scenario.value();
+  const sim::CalibrationLog log = s.kind == config::ScenarioKind::kRateTable
                                       ? sim::rateTableLog(s.rate_table)
-                                  : s.kind == io::ScenarioKind::kMultiPosition
+                                  : s.kind == config::ScenarioKind::kMultiPosition
                                       ? sim::multiPositionLog(s.multi_position)
                                       : sim::staticLog(s.static_log);
   if (log.measured.empty()) return fail(options.scenario_path + ": the log has no samples");
@@ -130,9 +130,9 @@ int simCalibrationCommand(const SimOptions& options, std::ostream& out, std::ost
   const std::string calib_dir = (std::filesystem::path(options.out_dir) / "calib").string();
   const CalibInvocation call = calibInvocation(s, log, imu_path.value(), calib_dir);
   Status status = io::writeImuIncrements(imu_path.value(), log.measured);
-  if (status) status = io::writeCalibrationTruth(truth_path.value(), s, log, call.commandLine());
+  if (status) status = config::writeCalibrationTruth(truth_path.value(), s, log, call.commandLine());
   if (!status) return fail(status.error().message);
-  out << "sim " << s.name << " (" << io::scenarioKindName(s.kind) << "): "
+  out << "sim " << s.name << " (" << config::scenarioKindName(s.kind) << "): "
       << secondsBetween(s.common().start, log.measured.back().t) << " s, " << log.measured.size()
       << " IMU samples -> " << options.out_dir << " (imu.txt calib_truth.yaml)\n"
       << "analyse with:\n  " << call.commandLine() << "\n";

@@ -10,13 +10,13 @@
 
 #include "commands/calib_command.h"
 #include "commands/sim_command.h"
-#include "tandem/io/calib_scenario_config.h"
+#include "tandem/config/calib_scenario_config.h"
 
 namespace tandem::app {
 
 // The `tandem calib` run for a generated log: the options of its subcommand.
 struct CalibInvocation {
-  io::ScenarioKind kind = io::ScenarioKind::kStatic;
+  config::ScenarioKind kind = config::ScenarioKind::kStatic;
   CalibAllanOptions allan;
   CalibRateTableOptions rate_table;
   CalibMultiPositionOptions multi_position;
@@ -25,7 +25,7 @@ struct CalibInvocation {
   int run(std::ostream& out, std::ostream& err) const;
 };
 
-CalibInvocation calibInvocation(const io::CalibScenario& scenario, const sim::CalibrationLog& log,
+CalibInvocation calibInvocation(const config::CalibScenario& scenario, const sim::CalibrationLog& log,
                                 const std::string& imu_path, const std::string& calib_out_dir);
 
 // out_dir/imu.txt and out_dir/calib_truth.yaml; the command writes to out_dir/calib.

@@ -7,11 +7,11 @@
 #include "commands/sim_calibration_command.h"
 #include "tandem/core/rotation.h"
 #include "tandem/core/units.h"
-#include "tandem/io/calib_scenario_config.h"
-#include "tandem/io/config.h"
+#include "tandem/config/calib_scenario_config.h"
+#include "tandem/config/config.h"
 #include "tandem/io/gnss_reader.h"
 #include "tandem/io/imu_reader.h"
-#include "tandem/io/scenario_config.h"
+#include "tandem/config/scenario_config.h"
 #include "tandem/io/trajectory_io.h"
 #include "tandem/sim/simulator.h"
 
@@ -26,17 +26,17 @@ Status writeTruth(const std::string& path, io::TrajectoryWriter::Format format,
   return writer.value().commit();
 }
 
-io::RunConfig runConfigFor(const sim::Scenario& scenario, const sim::SimOutput& output) {
-  io::RunConfig c;
+config::RunConfig runConfigFor(const sim::Scenario& scenario, const sim::SimOutput& output) {
+  config::RunConfig c;
   c.imu.file = "imu.txt";
-  c.imu.format = io::ImuConfig::Format::kIncrements;
+  c.imu.format = config::ImuConfig::Format::kIncrements;
   c.imu.rate_hz = scenario.imu_rate_hz;
   // The estimators assume what was injected (preset plus any YAML overrides).
   if (scenario.imu_errors) c.imu.noise = imu::noiseFromErrorModel(*scenario.imu_errors);
   if (scenario.gnss.enabled) {
-    io::GnssConfig g;
+    config::GnssConfig g;
     g.file = "gnss.txt";
-    g.format = io::GnssConfig::Format::kI2nav;
+    g.format = config::GnssConfig::Format::kI2nav;
     g.p_b_a_b = scenario.gnss.p_b_a_b;
     g.use_velocity = scenario.gnss.with_velocity;
     c.gnss = g;
@@ -52,13 +52,13 @@ io::RunConfig runConfigFor(const sim::Scenario& scenario, const sim::SimOutput& 
 }  // namespace
 
 int simCommand(const SimOptions& options, std::ostream& out, std::ostream& err) {
-  auto kind = io::loadScenarioKind(options.scenario_path);
+  auto kind = config::loadScenarioKind(options.scenario_path);
   if (!kind) {
     err << "tandem sim: " << kind.error().message << "\n";
     return 1;
   }
-  if (kind.value() != io::ScenarioKind::kDrive) return simCalibrationCommand(options, out, err);
-  auto scenario = io::loadScenario(options.scenario_path);
+  if (kind.value() != config::ScenarioKind::kDrive) return simCalibrationCommand(options, out, err);
+  auto scenario = config::loadScenario(options.scenario_path);
   if (!scenario) {
     err << "tandem sim: " << scenario.error().message << "\n";
     return 1;
@@ -87,7 +87,7 @@ int simCommand(const SimOptions& options, std::ostream& out, std::ostream& err) 
   if (status && scenario.value().gnss.enabled) status = io::writeGnssI2nav(gnss_path.value(), o.gnss);
   if (status) status = writeTruth(nav_path.value(), io::TrajectoryWriter::Format::kI2navNav, o.truth);
   if (status) status = writeTruth(csv_path.value(), io::TrajectoryWriter::Format::kTandemCsv, o.truth);
-  if (status) status = io::writeRunConfig(cfg_path.value(), runConfigFor(scenario.value(), o));
+  if (status) status = config::writeRunConfig(cfg_path.value(), runConfigFor(scenario.value(), o));
   if (!status) {
     err << "tandem sim: " << status.error().message << "\n";
     return 1;

@@ -13,7 +13,7 @@
 
 #include "commands/calibration_outputs.h"
 #include "commands/estimate_columns.h"
-#include "tandem/io/calibration_config.h"
+#include "tandem/config/calibration_config.h"
 #include "tandem/io/trajectory_io.h"
 #include "tandem/smoother/batch.h"
 #include "tandem/smoother/sliding_window.h"
@@ -112,9 +112,9 @@ std::string windowSummary(const smoother::WindowStats& st, const smoother::Smoot
   return s.str();
 }
 
-Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
+Result<smoother::SmootherOptions> smootherOptions(const config::RunConfig& config,
                                                   const FilterSetup& setup) {
-  const io::SmootherConfig& sc = config.smoother;
+  const config::SmootherConfig& sc = config.smoother;
   smoother::SmootherOptions o;
   static_cast<ins::MeasurementOptions&>(o) = setup.options;  // the filter's measurement model, read once
   o.outage_node_spacing_s = sc.outage_node_spacing_s;
@@ -136,7 +136,7 @@ Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
   o.window_s = sc.window_s;
   o.window_max_iterations = sc.window_max_iterations;
   o.window_function_tolerance = sc.window_function_tolerance;
-  const io::CalibrateConfig& cal = config.calibrate;
+  const config::CalibrateConfig& cal = config.calibrate;
   o.calibrate.time_offset = cal.time_offset;
   o.calibrate.lever_arm = cal.lever_arm;
   o.calibrate.time_offset0 = config.imu.time_offset_s;
@@ -148,7 +148,7 @@ Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
   return o;
 }
 
-Status runSmootherEstimators(const io::RunConfig& config, const RunInputs& inputs,
+Status runSmootherEstimators(const config::RunConfig& config, const RunInputs& inputs,
                              const SmootherOutputs& outputs, std::ostream& out) {
   keepFreedMemory();
   auto setup = filterSetup(config, inputs);

@@ -12,13 +12,13 @@
 #include "commands/filter_estimators.h"
 #include "commands/inputs.h"
 #include "tandem/core/result.h"
-#include "tandem/io/config.h"
+#include "tandem/config/config.h"
 #include "tandem/smoother/options.h"
 #include "tandem/smoother/sliding_window.h"
 
 namespace tandem::app {
 
-Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
+Result<smoother::SmootherOptions> smootherOptions(const config::RunConfig& config,
                                                   const FilterSetup& setup);
 
 // The `window:` summary line (tandem run; tandem compare's window and window_rt), the health
@@ -34,7 +34,7 @@ struct SmootherOutputs {
   std::string calibrated_config_path;
 };
 
-Status runSmootherEstimators(const io::RunConfig& config, const RunInputs& inputs,
+Status runSmootherEstimators(const config::RunConfig& config, const RunInputs& inputs,
                              const SmootherOutputs& outputs, std::ostream& out);
 
 // Members: any of "window", "window_rt" (one run serves both), "batch".

@@ -1,5 +1,5 @@
 add_executable(bench_ekf ekf_bench.cpp)
-target_link_libraries(bench_ekf PRIVATE tandem::ekf tandem::sim tandem::io benchmark::benchmark)
+target_link_libraries(bench_ekf PRIVATE tandem::ekf tandem::sim tandem::config benchmark::benchmark)
 target_include_directories(bench_ekf PRIVATE ${CMAKE_SOURCE_DIR}/tests/ekf)
 target_compile_definitions(bench_ekf PRIVATE TANDEM_BINARY="$<TARGET_FILE:tandem>")
 add_dependencies(bench_ekf tandem)

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   double best = 1e9;
   for (int r = 0; r < reps; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto config = io::loadRunConfig((dir / "config.yaml").string());
+    auto config = config::loadRunConfig((dir / "config.yaml").string());
     auto inputs = config ? app::loadInputs(config.value()) : Result<app::RunInputs>(config.error());
     if (!inputs) {
       std::fprintf(stderr, "%s\n", inputs.error().message.c_str());

@@ -2,7 +2,7 @@
 #include "tandem/core/units.h"
 #include "tandem/io/gnss_reader.h"
 #include "text_reader.h"
-#include "text_writer.h"
+#include "tandem/io/text_writer.h"
 
 namespace tandem::io {
 

@@ -4,7 +4,7 @@
 
 #include "tandem/imu/plausibility.h"
 #include "text_reader.h"
-#include "text_writer.h"
+#include "tandem/io/text_writer.h"
 
 namespace tandem::io {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <optional>
 
-#include "text_writer.h"
+#include "tandem/io/text_writer.h"
 
 namespace tandem::io {
 

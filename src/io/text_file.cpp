@@ -1,6 +1,6 @@
 #include "tandem/io/text_file.h"
 
-#include "text_writer.h"
+#include "tandem/io/text_writer.h"
 
 namespace tandem::io {
 

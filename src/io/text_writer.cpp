@@ -1,4 +1,4 @@
-#include "text_writer.h"
+#include "tandem/io/text_writer.h"
 
 #include <pthread.h>
 #include <unistd.h>

@@ -7,7 +7,7 @@
 #include "tandem/core/rotation.h"
 #include "tandem/core/units.h"
 #include "text_reader.h"
-#include "text_writer.h"
+#include "tandem/io/text_writer.h"
 
 namespace tandem::io {
 

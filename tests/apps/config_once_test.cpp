@@ -55,7 +55,7 @@ TEST(ConfigReadOnce, EverythingAfterTheLoadUsesTheConfigInMemory) {
   std::ofstream(config_path, std::ios::app) << "ekf: {nhc: true, nhc_mounting_rpy_deg: [0, 1, 2]}\n"
                                                "smoother: {window_s: 12}\n"
                                                "calibrate: {time_offset: true, mounting: true}\n";
-  auto config = io::loadRunConfig(config_path.string());
+  auto config = config::loadRunConfig(config_path.string());
   ASSERT_TRUE(config.ok()) << config.error().message;
   auto inputs = loadInputs(config.value());
   ASSERT_TRUE(inputs.ok()) << inputs.error().message;
@@ -70,7 +70,7 @@ TEST(ConfigReadOnce, EverythingAfterTheLoadUsesTheConfigInMemory) {
   EXPECT_EQ(options.value().window_s, 12.0);
   EXPECT_TRUE(options.value().calibrate.time_offset);
 
-  io::CalibrationEstimates estimates;
+  config::CalibrationEstimates estimates;
   estimates.estimator = "ekf";
   estimates.time_offset_s = -0.01;
   estimates.mounting_rpy = Eigen::Vector3d(0.0, 0.03, -0.04);
@@ -86,7 +86,7 @@ TEST(ConfigReadOnce, EverythingAfterTheLoadUsesTheConfigInMemory) {
   ASSERT_TRUE(writeCalibrationOutputs(config.value(), estimates, (tmp.path() / "calibration.yaml").string(),
                                       calibrated)
                   .ok());
-  auto back = io::loadRunConfig(calibrated);
+  auto back = config::loadRunConfig(calibrated);
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_TRUE(back.value().ekf.nhc);
   EXPECT_LE((back.value().ekf.nhc_mounting_rpy - *estimates.mounting_rpy).cwiseAbs().maxCoeff(), 1e-15);

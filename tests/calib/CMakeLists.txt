@@ -3,15 +3,15 @@
 tandem_test(calib_tests
   SOURCES allan_test.cpp allan_fit_test.cpp rate_table_test.cpp multi_position_test.cpp
           calibration_logs_test.cpp calib_io_test.cpp drive_smoke_test.cpp
-  DEPS tandem::calib tandem::sim tandem::io)
+  DEPS tandem::calib tandem::sim tandem::config)
 
 tandem_test(calib_slow_tests
   SOURCES allan_slow_test.cpp
-  DEPS tandem::calib tandem::sim tandem::io
+  DEPS tandem::calib tandem::sim tandem::config
   LABELS slow)
 
 # The `tandem calib` wiring (apps/commands/calib_command.cpp, part of tandem_apps_lib).
-tandem_test(calib_command_tests SOURCES calib_command_test.cpp DEPS tandem_apps_lib tandem::calib tandem::sim tandem::io)
+tandem_test(calib_command_tests SOURCES calib_command_test.cpp DEPS tandem_apps_lib tandem::calib tandem::sim tandem::config)
 
 # `tandem sim` -> `tandem calib` through the executable (the command lines as printed).
 tandem_test(calib_sim_tests SOURCES sim_calib_test.cpp DEPS yaml-cpp)

@@ -1,7 +1,7 @@
 // The calib reports: the imu.noise block of allan.yaml loads through
-// io::loadRunConfig to the same SI values, datasheet conversions, CSV
+// config::loadRunConfig to the same SI values, datasheet conversions, CSV
 // curves, the `initial` blocks, and complete-or-nothing output.
-#include "tandem/io/calib_io.h"
+#include "tandem/config/calib_io.h"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -14,17 +14,17 @@
 
 #include "../io/io_test_support.h"
 #include "tandem/core/units.h"
-#include "tandem/io/config.h"
+#include "tandem/config/config.h"
 #include "tandem/sim/calibration_logs.h"
 
-namespace tandem::io {
+namespace tandem::config {
 namespace {
 
 namespace fs = std::filesystem;
 namespace u = units;
 
-using testing::readAll;
-using testing::TempDir;
+using io::testing::readAll;
+using io::testing::TempDir;
 
 struct AllanRun {
   calib::AllanCurves curves;
@@ -259,4 +259,4 @@ TEST(CalibIo, MultiPositionPriorsFromTheAllanDriftLoadAsARunConfig) {
 }
 
 }  // namespace
-}  // namespace tandem::io
+}  // namespace tandem::config

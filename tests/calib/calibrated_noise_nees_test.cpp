@@ -15,7 +15,7 @@
 //      stds imu.noise.*_initial_std_* (bias: sqrt(sigma_mp^2 + 2 B^2)).
 // The run config is exactly these: allan.yaml's imu.noise with
 // multi_position.yaml's imu.noise keys added, and (variant "initial.*")
-// multi_position.yaml's `initial` block, read by io::loadRunConfig and run
+// multi_position.yaml's `initial` block, read by config::loadRunConfig and run
 // through the path of `tandem run` (filterSetup, runFilterInMemory). The drives
 // are simulated with the same unit. Variant "calibrated": the calibrated errors
 // removed from the increments (imu::compensate, a calibrated IMU driver) and no
@@ -53,7 +53,7 @@
 #include "tandem/core/rotation.h"
 #include "tandem/eval/metrics.h"
 #include "tandem/imu/sensor_errors.h"
-#include "tandem/io/config.h"
+#include "tandem/config/config.h"
 
 namespace tandem::testing {
 namespace {
@@ -174,9 +174,9 @@ YAML::Node understated(const Calibrated& c, double factor) {
   return out;
 }
 
-// The run config as a user would paste it, read by io::loadRunConfig. With
+// The run config as a user would paste it, read by config::loadRunConfig. With
 // `initial_errors` multi_position.yaml's `initial` block is the filter's initial estimate.
-io::RunConfig runConfig(const TempDir& dir, const std::string& name, const YAML::Node& noise,
+config::RunConfig runConfig(const TempDir& dir, const std::string& name, const YAML::Node& noise,
                         const Calibrated& c, bool initial_errors) {
   YAML::Node root;
   root["imu"]["file"] = "imu.txt";
@@ -193,14 +193,14 @@ io::RunConfig runConfig(const TempDir& dir, const std::string& name, const YAML:
   root["ekf"]["gate_probability"] = 0;
   YAML::Emitter text;
   text << root;
-  auto config = io::loadRunConfig(dir.write(name + ".yaml", std::string(text.c_str()) + "\n"));
+  auto config = config::loadRunConfig(dir.write(name + ".yaml", std::string(text.c_str()) + "\n"));
   EXPECT_TRUE(config.ok()) << (config.ok() ? "" : config.error().message);
-  return config.ok() ? config.value() : io::RunConfig{};
+  return config.ok() ? config.value() : config::RunConfig{};
 }
 
 struct Variant {
   std::string name;
-  io::RunConfig config;
+  config::RunConfig config;
   bool compensate = true;  // remove the calibrated errors from the increments
   std::vector<double> nees_sum;   // per check epoch, over the runs
   std::vector<double> block_sum[3];  // position, velocity (diagonal), attitude
@@ -219,9 +219,9 @@ imu::ImuLog compensated(const imu::ImuLog& log, const Calibrated& c) {
 }
 
 // The config's initial state: the truth moved by a draw from the initial covariance.
-void perturbedInitial(const NavState& truth, std::mt19937_64& rng, io::RunConfig& config) {
+void perturbedInitial(const NavState& truth, std::mt19937_64& rng, config::RunConfig& config) {
   std::normal_distribution<double> normal(0.0, 1.0);
-  const io::InitialConfig& ini = config.initial;
+  const config::InitialConfig& ini = config.initial;
   Eigen::Vector3d dr, dv, dphi;
   for (int i = 0; i < 3; ++i) {
     dr[i] = normal(rng) * ini.pos_std_n[i];
@@ -237,7 +237,7 @@ void perturbedInitial(const NavState& truth, std::mt19937_64& rng, io::RunConfig
 
 void addNees(const sim::SimOutput& o, const Calibrated& c, Variant& v, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  io::RunConfig config = v.config;
+  config::RunConfig config = v.config;
   perturbedInitial(o.truth.front(), rng, config);
   app::RunInputs inputs;
   inputs.imu = v.compensate ? compensated(o.imu_measured, c) : o.imu_measured;

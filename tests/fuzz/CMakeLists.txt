@@ -7,7 +7,7 @@ set(TANDEM_FUZZ_TARGETS
 add_custom_target(tandem_fuzz)
 foreach(name ${TANDEM_FUZZ_TARGETS})
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE tandem::io)
+  target_link_libraries(${name} PRIVATE tandem::config)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "io_test_support.h"
-#include "tandem/io/calib_io.h"
-#include "tandem/io/config.h"
+#include "tandem/config/calib_io.h"
+#include "tandem/config/config.h"
 #include "tandem/io/gnss_reader.h"
 #include "tandem/io/trajectory_io.h"
 
@@ -17,7 +17,7 @@ using testing::TempDir;
 TEST(FuzzFindings, AllanReportThatIsNotAMapIsAnError) {
   const TempDir dir;
   for (const char* text : {"", "42\n", "- 1\n- 2\n", "~\n", "source: imu.txt\n", "drift: 1\n"}) {
-    EXPECT_ERROR_HAS(readAllanInstability(dir.write("allan.yaml", text)), "allan.yaml", "no drift block");
+    EXPECT_ERROR_HAS(config::readAllanInstability(dir.write("allan.yaml", text)), "allan.yaml", "no drift block");
   }
 }
 
@@ -28,7 +28,7 @@ TEST(FuzzFindings, AllanReportWithoutADriftKeyIsAnError) {
                                      "drift:\n"
                                      "  gyro_instability_deg_h: [1.25, 1.5, 0]\n"
                                      "  accel_rrw_m_s2_sqrt_s: [1.0e-05, 2.0e-05, 0.0]\n");
-  EXPECT_ERROR_HAS(readAllanInstability(path), "allan.yaml:2:", "drift.accel_instability_mgal",
+  EXPECT_ERROR_HAS(config::readAllanInstability(path), "allan.yaml:2:", "drift.accel_instability_mgal",
                    "expected a sequence of 3 numbers");
 }
 
@@ -85,9 +85,9 @@ TEST(FuzzFindings, WholeNumberKeysBeyondIntAreAnError) {
   const TempDir dir;
   const std::string imu = "imu: {file: imu.txt, rate_hz: 100}\n";
   for (const char* value : {"1e20", "-1e20", "3e9"}) {
-    EXPECT_ERROR_HAS(loadRunConfig(dir.write("ekf.yaml", imu + "ekf: {gate_reopen_after: " + value + "}\n")),
+    EXPECT_ERROR_HAS(config::loadRunConfig(dir.write("ekf.yaml", imu + "ekf: {gate_reopen_after: " + value + "}\n")),
                      "ekf.yaml:2:", "gate_reopen_after");
-    EXPECT_ERROR_HAS(loadRunConfig(dir.write("sm.yaml", imu + "smoother: {max_iterations: " + value + "}\n")),
+    EXPECT_ERROR_HAS(config::loadRunConfig(dir.write("sm.yaml", imu + "smoother: {max_iterations: " + value + "}\n")),
                      "sm.yaml:2:", "max_iterations", "whole number");
   }
 }

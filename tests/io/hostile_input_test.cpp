@@ -6,7 +6,7 @@
 
 #include "io_test_support.h"
 #include "tandem/core/units.h"
-#include "tandem/io/config.h"
+#include "tandem/config/config.h"
 #include "tandem/io/gnss_reader.h"
 #include "tandem/io/imu_reader.h"
 #include "tandem/io/pending_files.h"
@@ -73,7 +73,7 @@ TEST(HostileInput, PolarLatitudeAndOverflowingTimesAreConfigErrors) {
            {"end_time_s: -1e30\n", "config.yaml:3: end_time_s: expected a time [s]"},
        }) {
     const std::string path = dir.write("config.yaml", "imu: {file: imu.txt, rate_hz: 100}\n\n" + text);
-    const auto r = loadRunConfig(path);
+    const auto r = config::loadRunConfig(path);
     ASSERT_FALSE(r.ok()) << text;
     EXPECT_NE(r.error().message.find(expected), std::string::npos) << r.error().message;
   }

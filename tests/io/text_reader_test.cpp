@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "../../src/io/text_writer.h"
+#include "tandem/io/text_writer.h"
 #include "io_test_support.h"
 
 namespace tandem::io::detail {

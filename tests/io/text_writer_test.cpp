@@ -1,6 +1,6 @@
 // The writers' number formatting (internal to io): byte-identical to the text the writers have always
 // produced (the previous formatter is kept here as the reference), through block flushes.
-#include "../../src/io/text_writer.h"
+#include "tandem/io/text_writer.h"
 
 #include <gtest/gtest.h>
 

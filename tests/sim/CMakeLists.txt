@@ -6,4 +6,4 @@ tandem_test(sim_tests SOURCES
 # The committed any-start scenarios, loaded from data/scenarios (needs io).
 tandem_test(sim_scenario_tests SOURCES
   any_start_scenarios_test.cpp
-  DEPS tandem::io tandem::sim)
+  DEPS tandem::config tandem::sim)

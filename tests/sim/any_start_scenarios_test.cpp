@@ -15,7 +15,7 @@
 #include "tandem/core/rotation.h"
 #include "tandem/core/units.h"
 #include "tandem/geodesy/earth.h"
-#include "tandem/io/scenario_config.h"
+#include "tandem/config/scenario_config.h"
 #include "tandem/sim/simulator.h"
 
 namespace tandem::sim {
@@ -26,7 +26,7 @@ using units::kPi;
 using units::radToDeg;
 
 Scenario load(const std::string& name) {
-  auto s = io::loadScenario(std::string(TANDEM_SOURCE_DIR) + "/data/scenarios/" + name);
+  auto s = config::loadScenario(std::string(TANDEM_SOURCE_DIR) + "/data/scenarios/" + name);
   EXPECT_TRUE(s) << (s ? "" : s.error().message);
   return s.value();
 }

@@ -4,12 +4,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include "../io/io_test_support.h"
-#include "tandem/io/calibration_config.h"
+#include "tandem/config/calibration_config.h"
 
-namespace tandem::io {
+namespace tandem::config {
 namespace {
 
-using testing::TempDir;
+using io::testing::TempDir;
 
 TEST(CalibrateConfig, AllKeysAndDefaults) {
   TempDir dir;
@@ -114,7 +114,7 @@ calibrate: {time_offset: true, lever_arm: true}
   // The mounting goes into the ekf: section (kept with its other keys) and is read back with it.
   e.mounting_rpy = Eigen::Vector3d(0.0, 0.02, -0.05);
   const std::string out2 = dir.file("sub_mounted.yaml");
-  io::RunConfig with_ekf = run.value();
+  config::RunConfig with_ekf = run.value();
   with_ekf.ekf.nhc = true;
   ASSERT_TRUE(writeRunConfig(out2, calibratedConfig(with_ekf, e)).ok());
   auto mounted = loadRunConfig(out2);
@@ -128,4 +128,4 @@ calibrate: {time_offset: true, lever_arm: true}
 }
 
 }  // namespace
-}  // namespace tandem::io
+}  // namespace tandem::config

@@ -34,7 +34,7 @@ TEST(SmootherApp, WindowAndBatchWriteTheFiltersColumnsAtItsEpochs) {
   ASSERT_EQ(simCommand(sim, sim_out, sim_err), 0) << sim_err.str();
 
   const auto t0 = std::chrono::steady_clock::now();
-  auto config = io::loadRunConfig(dir.file("config.yaml"));
+  auto config = config::loadRunConfig(dir.file("config.yaml"));
   ASSERT_TRUE(config.ok()) << config.error().message;
   auto inputs = loadInputs(config.value());
   ASSERT_TRUE(inputs.ok()) << inputs.error().message;

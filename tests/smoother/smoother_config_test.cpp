@@ -1,15 +1,15 @@
 // The `smoother:` section of a run config: every key, the defaults, and
 // file:line errors for bad values.
-#include "tandem/io/config.h"
+#include "tandem/config/config.h"
 
 #include <gtest/gtest.h>
 
 #include "../io/io_test_support.h"
 
-namespace tandem::io {
+namespace tandem::config {
 namespace {
 
-using testing::TempDir;
+using io::testing::TempDir;
 
 TEST(SmootherConfig, AllKeys) {
   TempDir dir;
@@ -95,4 +95,4 @@ ekf:
 }
 
 }  // namespace
-}  // namespace tandem::io
+}  // namespace tandem::config
