@@ -3,6 +3,7 @@
 #include "tandem/core/antenna_model.h"
 #include "tandem/core/assert.h"
 #include "tandem/core/rotation.h"
+#include "tandem/factors/gnss_factors.h"
 #include "tandem/factors/imu_factor.h"
 #include "tandem/geodesy/earth.h"
 
@@ -65,21 +66,7 @@ bool GnssVelocityCalibFactor::Evaluate(double const* const* parameters, double* 
       antenna::antennaVelocityN(C, nav.v_eb_n, w, w_ie, lever, a_n_, delta);
   Eigen::Map<Eigen::Vector3d>{residuals} = sqrt_info_ * (v_a - v_gnss_);
   if (jacobians == nullptr) return true;
-  if (jacobians[0] != nullptr) {
-    const Eigen::Vector3d rot_n = C * w.cross(lever);
-    const Eigen::Vector3d lever_n = C * lever;
-    Eigen::Matrix<double, 3, kNavTangent> J = Eigen::Matrix<double, 3, kNavTangent>::Zero();
-    J.block<3, 3>(0, kDv) = sqrt_info_;
-    J.block<3, 3>(0, kPhi) = sqrt_info_ * (-skew(rot_n) + skew(w_ie) * skew(lever_n));
-    navAmbientJacobian<3>(J, parameters[0], jacobians[0]);
-  }
-  if (jacobians[1] != nullptr) {
-    Eigen::Map<Eigen::Matrix<double, 3, kSensorDim, Eigen::RowMajor>> J(jacobians[1]);
-    J.setZero();
-    const Eigen::Matrix3d UCL = sqrt_info_ * C * skew(Eigen::Vector3d(lever));
-    J.block<3, 3>(0, preint::kGyroBias) = UCL * rate.inv_scale.asDiagonal();
-    J.block<3, 3>(0, preint::kGyroScale) = UCL * w.cwiseProduct(rate.inv_scale).asDiagonal();
-  }
+  antennaVelocityJacobians(sqrt_info_, C, rate, w_ie, lever, parameters[0], jacobians[0], jacobians[1]);
   if (jacobians[2] != nullptr) {
     Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>{jacobians[2]} =
         sqrt_info_ * antenna::antennaVelocityJacobianLever(C, w, w_ie);

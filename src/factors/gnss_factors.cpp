@@ -45,26 +45,33 @@ bool GnssVelocityFactor::Evaluate(double const* const* parameters, double* resid
   const preint::CompensatedRate rate = preint::compensateRate(w_raw_, s);
   const Eigen::Vector3d& w = rate.w;
   const Eigen::Matrix3d C = nav.q_n_b.toRotationMatrix();
-  const Eigen::Vector3d lever_n = antenna::leverArmN(C, lever_);
   const Eigen::Vector3d w_ie = geodesy::earthRateNed(nav.p_llh.x());
-  const Eigen::Vector3d rot_n = C * w.cross(lever_);
   const Eigen::Vector3d v_a = antenna::antennaVelocityN(C, nav.v_eb_n, w, w_ie, lever_);
   Eigen::Map<Eigen::Vector3d>{residuals} = sqrt_info_ * (v_a - v_gnss_);
   if (jacobians == nullptr) return true;
-  if (jacobians[0] != nullptr) {
-    Eigen::Matrix<double, 3, kNavTangent> J = Eigen::Matrix<double, 3, kNavTangent>::Zero();
-    J.block<3, 3>(0, kDv) = sqrt_info_;
-    J.block<3, 3>(0, kPhi) = sqrt_info_ * (-skew(rot_n) + skew(w_ie) * skew(lever_n));
-    navAmbientJacobian<3>(J, parameters[0], jacobians[0]);
-  }
-  if (jacobians[1] != nullptr) {
-    Eigen::Map<Eigen::Matrix<double, 3, kSensorDim, Eigen::RowMajor>> J(jacobians[1]);
-    J.setZero();
-    const Eigen::Matrix3d UCL = sqrt_info_ * C * skew(lever_);
-    J.block<3, 3>(0, preint::kGyroBias) = UCL * rate.inv_scale.asDiagonal();
-    J.block<3, 3>(0, preint::kGyroScale) = UCL * w.cwiseProduct(rate.inv_scale).asDiagonal();
-  }
+  antennaVelocityJacobians(sqrt_info_, C, rate, w_ie, lever_, parameters[0], jacobians[0], jacobians[1]);
   return true;
+}
+
+void antennaVelocityJacobians(const Eigen::Matrix3d& sqrt_info, const Eigen::Matrix3d& C,
+                              const preint::CompensatedRate& rate, const Eigen::Vector3d& w_ie_n,
+                              const Eigen::Vector3d& p_b_a_b, const double* nav_block, double* J_nav,
+                              double* J_sensors) {
+  if (J_nav != nullptr) {
+    const Eigen::Vector3d rot_n = C * rate.w.cross(p_b_a_b);
+    const Eigen::Vector3d lever_n = antenna::leverArmN(C, p_b_a_b);
+    Eigen::Matrix<double, 3, kNavTangent> J = Eigen::Matrix<double, 3, kNavTangent>::Zero();
+    J.block<3, 3>(0, kDv) = sqrt_info;
+    J.block<3, 3>(0, kPhi) = sqrt_info * (-skew(rot_n) + skew(w_ie_n) * skew(lever_n));
+    navAmbientJacobian<3>(J, nav_block, J_nav);
+  }
+  if (J_sensors != nullptr) {
+    Eigen::Map<Eigen::Matrix<double, 3, kSensorDim, Eigen::RowMajor>> J(J_sensors);
+    J.setZero();
+    const Eigen::Matrix3d UCL = sqrt_info * C * skew(p_b_a_b);
+    J.block<3, 3>(0, preint::kGyroBias) = UCL * rate.inv_scale.asDiagonal();
+    J.block<3, 3>(0, preint::kGyroScale) = UCL * rate.w.cwiseProduct(rate.inv_scale).asDiagonal();
+  }
 }
 
 }  // namespace tandem::factors

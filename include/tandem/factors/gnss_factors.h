@@ -33,6 +33,16 @@ class GnssPositionFactor final : public ceres::SizedCostFunction<3, kNavAmbient>
   Eigen::Vector3d lever_;
 };
 
+// The whitened Jacobians of the antenna velocity v + C (w x l) - w_ie x (C l) (with w = rate.w, the
+// compensated body rate) in the nav block (ambient, written through navAmbientJacobian at nav_block)
+// and the sensor block (row-major 3 x 12): -[(C (w x l)) x] + [w_ie x][(C l) x] in phi, I in v,
+// C [l x] diag(1 / (1 + s_g)) in b_g and C [l x] diag(w / (1 + s_g)) in s_g. Either output may be
+// null. Shared by GnssVelocityFactor and GnssVelocityCalibFactor (the filter's H_v, whitened).
+void antennaVelocityJacobians(const Eigen::Matrix3d& sqrt_info, const Eigen::Matrix3d& C,
+                              const preint::CompensatedRate& rate, const Eigen::Vector3d& w_ie_n,
+                              const Eigen::Vector3d& p_b_a_b, const double* nav_block, double* J_nav,
+                              double* J_sensors);
+
 class GnssVelocityFactor final : public ceres::SizedCostFunction<3, kNavAmbient, kSensorDim> {
  public:
   // R_v is built from std_n, w_var and q_n_b (the attitude estimate at construction).
