@@ -154,6 +154,8 @@ Result<smoother::SmootherOptions> smootherOptions(const io::RunConfig& config,
   o.window_s = sc.window_s;
   o.window_max_iterations = sc.window_max_iterations;
   o.window_function_tolerance = sc.window_function_tolerance;
+  o.window_solve_every = sc.window_solve_every;
+  o.window_model_stop = sc.window_model_stop;
   const io::CalibrateConfig& cal = config.calibrate;
   o.calibrate.time_offset = cal.time_offset;
   o.calibrate.lever_arm = cal.lever_arm;

@@ -2,7 +2,7 @@
 // per-node solve time (mean, median, 95th percentile, max) and iterations,
 // and the whole run, best of `repeats` runs (single runs on a shared machine
 // vary by up to ~40 %: CPU frequency). Arguments: grade [window_s
-// [max_iterations [pos|posvel [function_tolerance [repeats (3)]]]]].
+// [max_iterations [pos|posvel [function_tolerance [repeats (3) [solve_every [model_stop (0|1)]]]]]]].
 #include <malloc.h>
 
 #include <algorithm>
@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   if (argc > 3) so.window_max_iterations = std::stoi(argv[3]);
   if (argc > 5) so.window_function_tolerance = std::stod(argv[5]);
   const int repeats = argc > 6 ? std::max(1, std::stoi(argv[6])) : 3;
+  if (argc > 7) so.window_solve_every = std::stoi(argv[7]);
+  if (argc > 8) so.window_model_stop = std::stoi(argv[8]) != 0;
   std::vector<NavState> lag_nav, rt_nav;
   smoother::WindowStats st;
   std::vector<double> per_node_ms;

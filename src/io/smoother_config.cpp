@@ -26,7 +26,8 @@ bool wholeNumber(YamlFields& f, const YAML::Node& section, const char* key, doub
 void parseSmootherSection(const YAML::Node& sm, YamlFields& f, SmootherConfig& out) {
   const std::string s = "smoother";
   f.checkMap(sm, s,
-             {"window_s", "window_max_iterations", "window_function_tolerance",
+             {"window_s", "window_max_iterations", "window_function_tolerance", "window_solve_every",
+              "window_model_stop",
               "outage_node_spacing_s", "robust_loss", "loss_scale", "chi2_probability",
               "outlier_action", "max_iterations", "function_tolerance", "covariance", "initializer",
               "float_std_factor", "single_std_factor", "lever_rate_window_s", "num_threads"});
@@ -34,6 +35,8 @@ void parseSmootherSection(const YAML::Node& sm, YamlFields& f, SmootherConfig& o
   wholeNumber(f, sm, "window_max_iterations", 1.0, out.window_max_iterations);
   f.number(sm, s, "window_function_tolerance", 1.0, Sign::kPositive, Need::kOptional,
            out.window_function_tolerance);
+  wholeNumber(f, sm, "window_solve_every", 1.0, out.window_solve_every);
+  f.boolean(sm, s, "window_model_stop", out.window_model_stop);
   f.number(sm, s, "outage_node_spacing_s", 1.0, Sign::kPositive, Need::kOptional,
            out.outage_node_spacing_s);
   f.choice(sm, s, "robust_loss", {"huber", "cauchy", "none"}, out.robust_loss);
@@ -64,6 +67,8 @@ void emitSmootherSection(YAML::Emitter& out, const SmootherConfig& c) {
   e.number("window_s", c.window_s, d.window_s);
   e.number("window_max_iterations", c.window_max_iterations, d.window_max_iterations);
   e.number("window_function_tolerance", c.window_function_tolerance, d.window_function_tolerance);
+  e.number("window_solve_every", c.window_solve_every, d.window_solve_every);
+  e.boolean("window_model_stop", c.window_model_stop, d.window_model_stop);
   e.number("outage_node_spacing_s", c.outage_node_spacing_s, d.outage_node_spacing_s);
   e.text("robust_loss", c.robust_loss, d.robust_loss);
   e.number("loss_scale", c.loss_scale, d.loss_scale);

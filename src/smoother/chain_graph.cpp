@@ -322,8 +322,42 @@ void ChainGraph::addInitialPrior(const ekf::StateMatrix& P0) {
   n.prior_id = addResidual(n.prior.get(), nullptr, n.nav.data(), n.sensors.data());
 }
 
-ceres::Solver::Summary ChainGraph::solve(int max_iterations, double function_tolerance) {
+namespace {
+
+// Stops a solve after a successful step whose cost decrease the quadratic model predicted to
+// within `tolerance` x cost, instead of computing (and factorizing for) one more step that Ceres
+// would discard when its decrease is below function_tolerance. A heuristic: the model's error
+// along the step is O(s^3) and the next step's gain O(s^4) only where Gauss-Newton converges
+// quadratically; in slow directions (weakly observed states, robust losses) it converges
+// linearly and the next step can gain more (docs/smoother.md, speed). Not after a rejected step
+// (a step shortened by the trust region agrees with its model too), nor after a step that removed
+// more cost than is left (the first epoch after an outage: its Jacobians were taken far away).
+class ModelAgreementStop final : public ceres::IterationCallback {
+ public:
+  explicit ModelAgreementStop(double tolerance) : tolerance_(tolerance) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (s.iteration == 0) return ceres::SOLVER_CONTINUE;
+    if (!s.step_is_successful) rejected_ = true;
+    if (rejected_ || !s.step_is_successful || s.relative_decrease <= 0.0) return ceres::SOLVER_CONTINUE;
+    if (s.cost_change > s.cost) return ceres::SOLVER_CONTINUE;
+    const double model_decrease = s.cost_change / s.relative_decrease;
+    return std::abs(s.cost_change - model_decrease) < tolerance_ * s.cost
+               ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+               : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  double tolerance_;
+  bool rejected_ = false;
+};
+
+}  // namespace
+
+ceres::Solver::Summary ChainGraph::solve(int max_iterations, double function_tolerance,
+                                         double model_tolerance) {
   ceres::Solver::Options o;
+  ModelAgreementStop stop(model_tolerance);
+  if (model_tolerance > 0.0) o.callbacks.push_back(&stop);
   o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   o.max_num_iterations = max_iterations;
   o.function_tolerance = function_tolerance;

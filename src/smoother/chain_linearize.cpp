@@ -281,4 +281,16 @@ NodeMatrix firstNodeCovariance(const ChainInformation& info, bool* ok) {
   return inverseOf(R, ok);
 }
 
+void eliminateFirstNode(ChainInformation& info, bool* ok) {
+  TANDEM_ASSERT(info.diagonal.size() >= 2, "eliminateFirstNode: needs two nodes");
+  // The Schur complement of node 0 (marginalizeOldest's prior): H11 - H10 H00^-1 H01, b1 - H10 H00^-1 b0.
+  const NodeMatrix H00_inv = inverseOf(info.diagonal[0], ok);
+  const NodeMatrix& H01 = info.upper[0];
+  info.diagonal[1] -= H01.transpose() * H00_inv * H01;
+  info.gradient[1] -= H01.transpose() * (H00_inv * info.gradient[0]);
+  info.diagonal.erase(info.diagonal.begin());
+  info.upper.erase(info.upper.begin());
+  info.gradient.erase(info.gradient.begin());
+}
+
 }  // namespace tandem::smoother

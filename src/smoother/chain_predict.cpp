@@ -1,6 +1,8 @@
 // The newest node's predicted covariance and the innovation test of its GNSS
 // factors (the sliding window's causal outlier handling).
 #include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
 #include <Eigen/Eigenvalues>
 
 #include "tandem/core/assert.h"
@@ -14,6 +16,7 @@ using factors::kNavTangent;
 using factors::kNodeDim;
 using factors::kSensorDim;
 using factors::NodeMatrix;
+using factors::NodeVector;
 
 using Residual3 = Eigen::Vector3d;
 using NodeJacobian3 = Eigen::Matrix<double, 3, kNodeDim>;
@@ -94,6 +97,34 @@ GnssGate ChainGraph::addGnssFactorsPredicted(const NodeSpec& spec, const NodeMat
   test(n.gnss_position, false, &gate.nis_position, &gate.position_rejected);
   test(n.gnss_velocity, true, &gate.nis_velocity, &gate.velocity_rejected);
   return gate;
+}
+
+bool ChainGraph::updateNewest(const NodeMatrix& P_pred, NodeMatrix* P_updated) {
+  ChainNode& n = nodes_.back();
+  NodeMatrix P = P_pred;
+  NodeVector dx = NodeVector::Zero();
+  // The filter's sequential update with each active GNSS factor (sigma-whitened, so R = I),
+  // linearized at the prediction: dx = -K e, P = (I - K J) P (I - K J)^T + K K^T.
+  for (GnssFactorState* g : {&n.gnss_position, &n.gnss_velocity}) {
+    if (!g->active) continue;
+    Residual3 e;
+    NodeJacobian3 J;
+    linearizeGnss(*g->cost, n.nav.data(), n.sensors.data(), nav_manifold_, &e, &J);
+    e += J * dx;  // the residual after the earlier factors' correction (linear)
+    const Eigen::Matrix3d S = Eigen::Matrix3d::Identity() + J * P * J.transpose();
+    const Eigen::Matrix<double, kNodeDim, 3> K = P * J.transpose() * S.inverse();
+    dx -= K * e;
+    const NodeMatrix I_KJ = NodeMatrix::Identity() - K * J;
+    P = I_KJ * P * I_KJ.transpose() + K * K.transpose();
+  }
+  std::array<double, kNavAmbient> nav{};
+  nav_manifold_.Plus(n.nav.data(), dx.data(), nav.data());
+  const auto finite = [](const auto& a) { return std::all_of(a.begin(), a.end(), [](double v) { return std::isfinite(v); }); };
+  if (!dx.allFinite() || !P.allFinite() || !finite(nav)) return false;  // the node is left as it was
+  n.nav = nav;
+  for (int k = 0; k < kSensorDim; ++k) n.sensors[static_cast<std::size_t>(k)] += dx[kNavTangent + k];
+  *P_updated = 0.5 * (P + P.transpose());
+  return true;
 }
 
 }  // namespace tandem::smoother

@@ -1,5 +1,6 @@
 #include "tandem/smoother/sliding_window.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -77,9 +78,19 @@ class Window {
       graph_.addNode(sched_.nodes[k], predicted, &sched_.intervals[k - 1], false);
       stats_.zupt_factors = graph_.zuptFactors();
       stats_.zupt_dropped = graph_.zuptDropped();
-      gateGnss(sched_.nodes[k], graph_.predictNewest(newest_.P));
-      solveNewest();
-      if (!stats_.failure.empty()) return;
+      const factors::NodeMatrix P_pred = graph_.predictNewest(newest_.P);
+      gateGnss(sched_.nodes[k], P_pred);
+      ++unsolved_;
+      // Not solved now: the filter's update of the prediction is the causal estimate (and the
+      // node's initial value) until the next solve; solved when that update is not finite.
+      factors::NodeMatrix P_updated;
+      if (unsolved_ < static_cast<std::size_t>(std::max(options_.window_solve_every, 1)) &&
+          k + 1 < sched_.nodes.size() && graph_.updateNewest(P_pred, &P_updated)) {
+        newest_ = estimateOf(graph_.node(graph_.size() - 1), P_updated);
+      } else {
+        solveNewest();
+        if (!stats_.failure.empty()) return;
+      }
       if (sched_.intervals[k - 1].output_at_end.back()) realtime_(newest_.state, newest_.P);
       while (graph_.size() > 1 &&
              secondsBetween(graph_.node(0).t, graph_.node(graph_.size() - 1).t) >
@@ -120,7 +131,8 @@ class Window {
     int iterations = 0;
     const auto solve = [&]() {
       const ceres::Solver::Summary s =
-          graph_.solve(options_.window_max_iterations, options_.window_function_tolerance);
+          graph_.solve(options_.window_max_iterations, options_.window_function_tolerance,
+                       options_.window_model_stop ? options_.window_function_tolerance : 0.0);
       iterations += static_cast<int>(s.iterations.size());
       ++stats_.solves;
       stats_.not_converged += s.termination_type == ceres::NO_CONVERGENCE ? 1 : 0;
@@ -135,7 +147,10 @@ class Window {
     };
     solve();
     if (!stats_.failure.empty()) return;
-    const OutlierCounts c = graph_.testGnss(graph_.size() - 1, graph_.size());
+    // The GNSS of every node added since the last solve.
+    const OutlierCounts c =
+        graph_.testGnss(graph_.size() - std::min(unsolved_, graph_.size()), graph_.size());
+    unsolved_ = 0;
     add(c);
     const std::size_t re = graph_.reintegrateWhereNeeded();
     stats_.reintegrated += re;
@@ -151,7 +166,6 @@ class Window {
     const double t1 = cpuNow();
     bool ok = true;
     info_ = graph_.linearize();
-    info_valid_ = true;
     newest_ = estimateOf(graph_.node(graph_.size() - 1), lastNodeCovariance(info_, &ok));
     stats_.covariance_failures += ok ? 0 : 1;
     stats_.covariance_s += cpuNow() - t1;
@@ -171,10 +185,13 @@ class Window {
   void leaveOldest() {
     const double t0 = cpuNow();
     bool ok = true;
-    // The information of the last solve, unless a node has left since.
-    if (!info_valid_) info_ = graph_.linearize();
-    info_valid_ = false;
+    // The information of the last solve (its nodes: the newer ones not solved since add no
+    // information 30 s back), less the nodes that left since (eliminateFirstNode below).
+    if (info_.diagonal.size() < 2) info_ = graph_.linearize();
     const NodeEstimate e = estimateOf(graph_.node(0), firstNodeCovariance(info_, &ok));
+    // The chain's information without the node, at the same linearization: what the
+    // marginalization below keeps as the next node's prior.
+    eliminateFirstNode(info_, &ok);
     stats_.covariance_failures += ok ? 0 : 1;
     const double t1 = cpuNow();
     stats_.covariance_s += t1 - t0;
@@ -214,9 +231,11 @@ class Window {
   ins::Strapdown mech_rt_;
   ins::Strapdown mech_lag_;
   NodeEstimate newest_;
-  ChainInformation info_;  // linearization after the newest solve
-  bool info_valid_ = false;
+  // The linearization after the last solve, the nodes that left since eliminated: the first
+  // info_.diagonal.size() nodes of the graph.
+  ChainInformation info_;
   int consecutive_rejections_ = 0;
+  std::size_t unsolved_ = 1;  // nodes added since the last solve
   std::size_t first_index_ = 0;  // schedule index of the window's oldest node
 };
 

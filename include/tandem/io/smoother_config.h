@@ -5,6 +5,8 @@
 //     window_s: 30                   # sliding-window length [s]
 //     window_max_iterations: 6       # Levenberg-Marquardt iterations per window solve
 //     window_function_tolerance: 1e-6
+//     window_solve_every: 2          # solve once per this many new nodes (the others: the filter's update)
+//     window_model_stop: false       # stop a solve when its step's model error is below the tolerance
 //     outage_node_spacing_s: 1.0     # node spacing while GNSS is missing [s]
 //     robust_loss: huber             # huber | cauchy | none, on every GNSS factor
 //     loss_scale: 3.0                # in sigma of the whitened residual
@@ -31,6 +33,8 @@ struct SmootherConfig {
   double window_s = 30.0;
   int window_max_iterations = 6;
   double window_function_tolerance = 1e-6;
+  int window_solve_every = 2;
+  bool window_model_stop = false;
   double outage_node_spacing_s = 1.0;
   std::string robust_loss = "huber";
   double loss_scale = 3.0;

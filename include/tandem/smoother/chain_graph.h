@@ -156,12 +156,20 @@ class ChainGraph {
   // outage) is not down-weighted as an outlier.
   GnssGate addGnssFactorsPredicted(const NodeSpec& spec, const factors::NodeMatrix& P_pred,
                                    bool force);
+  // The filter's update of the newest node by its active GNSS factors from its prediction
+  // (P_pred), linearized there: moves the node's values and sets the updated covariance; false
+  // (nothing changed) when the update is not finite. The window's estimate at a node it does
+  // not solve.
+  bool updateNewest(const factors::NodeMatrix& P_pred, factors::NodeMatrix* P_updated);
   // The initial-state prior on the first node: P0 in the filter's error coordinates.
   void addInitialPrior(const ekf::StateMatrix& P0);
 
   // Returns termination FAILURE (with the reason in message) instead of solving when a
   // node or the cost is not finite, and when the solve leaves a node non-finite.
-  ceres::Solver::Summary solve(int max_iterations, double function_tolerance);
+  // model_tolerance > 0: also stops (USER_SUCCESS) after a successful step whose actual cost
+  // decrease the quadratic model predicted to within model_tolerance x cost (chain_graph.cpp).
+  ceres::Solver::Summary solve(int max_iterations, double function_tolerance,
+                               double model_tolerance = 0.0);
   // "node k (t = ... s) is not finite" for the first such node, else empty.
   std::string nonFiniteNode() const;
   // Re-integrates the IMU factors whose start node's sensors moved beyond the thresholds.
@@ -240,5 +248,8 @@ class ChainGraph {
 std::vector<factors::NodeMatrix> chainCovariances(const ChainInformation& info, bool* ok = nullptr);
 factors::NodeMatrix lastNodeCovariance(const ChainInformation& info, bool* ok = nullptr);
 factors::NodeMatrix firstNodeCovariance(const ChainInformation& info, bool* ok = nullptr);
+// Removes the first node from `info` by its Schur complement (the information
+// marginalizeOldest keeps, at the same linearization point).
+void eliminateFirstNode(ChainInformation& info, bool* ok = nullptr);
 
 }  // namespace tandem::smoother

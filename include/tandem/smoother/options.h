@@ -130,6 +130,18 @@ struct SmootherOptions {
   // and on the simulated drives the outputs equal those at 1e-6 to 4 digits
   // while the window is 25 % faster (docs/smoother.md, bench_window_profile).
   double window_function_tolerance = 1e-4;
+  // Window only: solve once per this many new nodes. A node not solved keeps the filter's
+  // update of its prediction by its GNSS factors (ChainGraph::updateNewest), its causal output
+  // and initial value until the next solve; nodes leave the window on time all the same. At 2 the
+  // outputs of the simulated drives and of drive_0708 (lagged) are unchanged to ~1 %
+  // (docs/smoother.md, speed), at half the solves.
+  int window_solve_every = 2;
+  // Window only: stop a solve after a successful step whose cost decrease the quadratic model
+  // predicted to within window_function_tolerance x cost (ChainGraph::solve) instead of computing
+  // one more step to see its decrease below the tolerance. -20 % solver cost and the same
+  // outputs on the simulated drives, but not a safe bound on what the next step gains (slow
+  // directions): on drive_0708 it moves window_rt, sensitive to the newest node's convergence.
+  bool window_model_stop = false;
   // Window only: its re-integration limits hold for 1 s intervals and widen for shorter ones
   // (preint::ReintegrationThresholds::reference_duration_s; the same second-order error
   // bound). At 4 Hz GNSS the fixed limits re-integrated ~1.1 IMU factors per node, each

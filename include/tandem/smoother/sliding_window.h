@@ -4,16 +4,19 @@
 // estimate. Its GNSS factors are first tested against its predicted covariance
 // (innovation NIS, the filter's gate with its re-opening) and their loss scale is
 // widened by the prediction (so the first epoch after an outage is not taken for
-// an outlier); then the window is solved (Ceres, sparse Cholesky, at most
-// window_max_iterations), the newest node's GNSS factors are chi-square tested
-// on their residual (drop / re-weight, re-solve), and IMU factors whose sensor
-// estimate moved far are re-integrated. Nodes older than window_s behind the
-// newest are marginalized one by one into a LinearPrior on the next node
-// (Schur complement, linearization point fixed when the node leaves).
+// an outlier); then, once per window_solve_every nodes, the window is solved
+// (Ceres, sparse Cholesky, at most window_max_iterations), the GNSS factors of the
+// nodes added since the last solve are chi-square tested on their residual (drop /
+// re-weight, re-solve), and IMU factors whose sensor estimate moved far are
+// re-integrated; a node not solved gets the filter's update of its prediction by
+// its GNSS factors. Nodes older than window_s behind the newest are marginalized
+// one by one into a LinearPrior on the next node (Schur complement, linearization
+// point fixed when the node leaves; their covariance from the last solve's information).
 //
 // Two outputs, both at the filter's output epochs (IMU rate):
-//   realtime: the causal estimate — the newest node after its solve, and
-//             between nodes the mechanization from it (what OB_GINS writes);
+//   realtime: the causal estimate — the newest node after its solve (or its
+//             filter update), and between nodes the mechanization from it (what
+//             OB_GINS writes);
 //   lagged:   the fixed-lag smoothed state as each node leaves the window,
 //             re-propagated to IMU rate from it; at the end of the run the last
 //             window is written from its final solve.

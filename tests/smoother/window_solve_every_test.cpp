@@ -1,0 +1,90 @@
+// The sliding window solving once per `window_solve_every` nodes (the nodes in between keep
+// the filter's update of their prediction until the next solve): the lagged and the causal output
+// are those of a solve at every node to a fraction of their sigma;
+// and the chain information with its first node eliminated (eliminateFirstNode, what leaving
+// nodes between solves use) keeps every other node's marginal.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "smoother_support.h"
+#include "tandem/geodesy/earth.h"
+#include "tandem/smoother/chain_graph.h"
+#include "tandem/smoother/sliding_window.h"
+
+namespace tandem::smoother {
+namespace {
+
+sim::SimOutput drive75() {
+  sim::Scenario s = testing::drive600(imu::ImuGrade::kAutomotive, 5);
+  s.segments = {sim::staticFor(5), sim::accelerateTo(10, 5), sim::cruise(60), sim::stop(5)};
+  auto r = sim::simulate(s);
+  TANDEM_ASSERT(r.ok(), "drive75");
+  return std::move(r).value();
+}
+
+// Max over the rows of the horizontal difference divided by the first run's horizontal sigma.
+double maxNormalizedHorizontal(const testing::Trajectory& a, const testing::Trajectory& b) {
+  TANDEM_ASSERT(a.nav.size() == b.nav.size(), "maxNormalizedHorizontal: sizes");
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.nav.size(); ++k) {
+    const Eigen::Vector3d d = geodesy::nedFromLlhExact(a.nav[k].p_llh, b.nav[k].p_llh);
+    const double sigma = std::sqrt(a.var[k][0] + a.var[k][1]);
+    worst = std::max(worst, d.head<2>().norm() / sigma);
+  }
+  return worst;
+}
+
+TEST(WindowSolveEvery, EverySecondNodeKeepsTheOutputs) {
+  const sim::SimOutput sim = drive75();
+  SmootherOptions so = testing::smootherOptionsFor(imu::ImuGrade::kAutomotive, true);
+  testing::Trajectory lag1, rt1, lag2, rt2;
+  so.window_solve_every = 1;
+  const WindowStats s1 = runWindow(sim.imu_measured, sim.gnss, testing::driveStart(sim),
+                                   testing::initialCovariance(so.noise), so, testing::collectInto(lag1),
+                                   testing::collectInto(rt1));
+  so.window_solve_every = 2;
+  const WindowStats s2 = runWindow(sim.imu_measured, sim.gnss, testing::driveStart(sim),
+                                   testing::initialCovariance(so.noise), so, testing::collectInto(lag2),
+                                   testing::collectInto(rt2));
+  ASSERT_TRUE(s1.failure.empty() && s2.failure.empty()) << s1.failure << s2.failure;
+  ASSERT_EQ(lag1.nav.size(), lag2.nav.size());
+  ASSERT_EQ(rt1.nav.size(), rt2.nav.size());
+  EXPECT_EQ(s1.marginalized, s2.marginalized);  // nodes leave on the same schedule
+  EXPECT_LE(s2.solves, s1.solves / 2 + 2);
+  const double lagged = maxNormalizedHorizontal(lag1, lag2);
+  const double causal = maxNormalizedHorizontal(rt1, rt2);
+  std::printf("solves %zu -> %zu; max horizontal difference / sigma: lagged %.3f, causal %.3f\n",
+              s1.solves, s2.solves, lagged, causal);
+  // Measured 0.23 (2.2 mm against 9.7 mm, 34 s into the cruise; the same at a tolerance of
+  // 1e-8, so not the solves' convergence: a node leaving between two solves is written and
+  // marginalized without the newest node's information) and 0.06.
+  EXPECT_LT(lagged, 0.3);
+  EXPECT_LT(causal, 0.2);
+}
+
+TEST(WindowSolveEvery, EliminatingTheFirstNodeKeepsTheOtherMarginals) {
+  ChainInformation info;
+  std::srand(3);
+  const std::size_t n = 6;
+  for (std::size_t k = 0; k < n; ++k) {
+    const factors::NodeMatrix A = factors::NodeMatrix::Random();
+    info.diagonal.push_back(A * A.transpose() + 30.0 * factors::NodeMatrix::Identity());
+    info.gradient.push_back(factors::NodeVector::Random());
+    if (k + 1 < n) info.upper.push_back(factors::NodeMatrix::Random());
+  }
+  const std::vector<factors::NodeMatrix> before = chainCovariances(info);
+  bool ok = true;
+  eliminateFirstNode(info, &ok);
+  EXPECT_TRUE(ok);
+  ASSERT_EQ(info.diagonal.size(), n - 1);
+  const std::vector<factors::NodeMatrix> after = chainCovariances(info);
+  for (std::size_t k = 1; k < n; ++k)
+    EXPECT_LT((after[k - 1] - before[k]).norm(), 1e-12 * before[k].norm()) << "node " << k;
+  EXPECT_LT((firstNodeCovariance(info) - before[1]).norm(), 1e-12 * before[1].norm());
+  EXPECT_LT((lastNodeCovariance(info) - before[n - 1]).norm(), 1e-12 * before[n - 1].norm());
+}
+
+}  // namespace
+}  // namespace tandem::smoother
