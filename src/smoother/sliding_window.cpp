@@ -81,11 +81,12 @@ class Window {
       const factors::NodeMatrix P_pred = graph_.predictNewest(newest_.P);
       gateGnss(sched_.nodes[k], P_pred);
       ++unsolved_;
-      // Not solved now: the filter's update of the prediction is the causal estimate (and the
-      // node's initial value) until the next solve; solved when that update is not finite.
+      // Not solved now (newestMayWait): the filter's update of the prediction is the causal
+      // estimate (and the node's initial value) until the next solve; solved when that update is
+      // not finite.
       factors::NodeMatrix P_updated;
       if (unsolved_ < static_cast<std::size_t>(std::max(options_.window_solve_every, 1)) &&
-          k + 1 < sched_.nodes.size() && graph_.updateNewest(P_pred, &P_updated)) {
+          k + 1 < sched_.nodes.size() && newestMayWait() && graph_.updateNewest(P_pred, &P_updated)) {
         newest_ = estimateOf(graph_.node(graph_.size() - 1), P_updated);
       } else {
         solveNewest();
@@ -113,6 +114,20 @@ class Window {
     realtime_(row, from.P);
   }
 
+  // Whether the newest node may go unsolved: the last solve converged, and the node and the
+  // one before it have GNSS (the first epoch after a gap is solved: it reaches back to the nodes
+  // about to leave), or it has no
+  // measurement at all (no NHC or ZUPT/ZARU of its own or in the interval before it, which the
+  // filter update has not).
+  bool newestMayWait() const {
+    const auto gnss = [](const ChainNode& n) { return n.gnss_position.active || n.gnss_velocity.active; };
+    const ChainNode& n = graph_.node(graph_.size() - 1);
+    const ChainNode& prev = graph_.node(graph_.size() - 2);
+    if (!converged_) return false;  // the last solve stopped at the iteration limit: go on
+    if (gnss(n)) return gnss(prev);
+    return !(n.nhc || n.zupt || !prev.nhc_between.empty() || !prev.zupt_between.empty());
+  }
+
   // The new node's GNSS against its prediction (rejections counted, gate re-opened as the
   // filter's).
   void gateGnss(const NodeSpec& spec, const factors::NodeMatrix& P_pred) {
@@ -136,6 +151,7 @@ class Window {
       iterations += static_cast<int>(s.iterations.size());
       ++stats_.solves;
       stats_.not_converged += s.termination_type == ceres::NO_CONVERGENCE ? 1 : 0;
+      converged_ = s.termination_type != ceres::NO_CONVERGENCE;
       // A failed solve (ChainGraph::solve: also a non-finite state or cost) or a non-finite cost
       // stops the run: its state is never used.
       if (stats_.failure.empty() && (!s.IsSolutionUsable() || !std::isfinite(s.final_cost))) {
@@ -236,6 +252,7 @@ class Window {
   ChainInformation info_;
   int consecutive_rejections_ = 0;
   std::size_t unsolved_ = 1;  // nodes added since the last solve
+  bool converged_ = true;     // the last solve did not stop at the iteration limit
   std::size_t first_index_ = 0;  // schedule index of the window's oldest node
 };
 
