@@ -8,7 +8,7 @@
 // Equivalently C_b^n_est = (I - [phi x]) C_b^n_true to first order: phi is the
 // "phi-angle" attitude error of Shin (2005, eq. 3.26) with the sign chosen so
 // that the error is ADDED to the estimate. Position errors are NED metres and
-// velocity errors NED m/s, both true - estimate (see ekf::applyCorrection in tandem/ekf/error_state.h).
+// velocity errors NED m/s, both true - estimate (see ins::applyCorrection in tandem/ins/error_state.h).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 

@@ -6,7 +6,7 @@
 //   [3,6)  v_eb_n  NED [m/s]
 //   [6,10) q_n_b   Hamilton, Eigen storage order (x, y, z, w)
 // Its tangent space (9) is the filter's navigation error, in the filter's
-// order (ekf/error_state.h kPos, kVel, kAtt):
+// order (ins/error_state.h kPos, kVel, kAtt):
 //   [dr_n NED m (geodesy::llhPlusNed), dv_n NED m/s, phi_n (q (+) phi = Exp(phi) q)]
 // Sensor block, 12 doubles, Euclidean: [b_g, b_a, s_g, s_a] (preint/sensor_model.h),
 // the filter's error-state tail.
