@@ -148,6 +148,10 @@ Result<AlignmentResult> alignByYawGsf(const imu::ImuLog& log, const std::vector<
                                                   : Eigen::Vector3d::Zero());
     propagate(gsf, log, next, t_prev, gnss[k].t);
     gsf.update(v->head<2>(), velocityStd(gnss, k));
+    if (options.nhc) {
+      const double misaligned = options.nhc_misalignment * v->head<2>().norm();
+      gsf.updateNonHolonomic(std::hypot(options.nhc_lateral_std, misaligned), options.nhc_R_v_b);
+    }
     t_prev = gnss[k].t;
     if (gsf.updates() >= options.gsf_min_updates && gsf.yawVariance() < options.gsf_yaw_std * options.gsf_yaw_std) {
       fill(k, *v);

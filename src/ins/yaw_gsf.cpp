@@ -103,6 +103,11 @@ void YawGsf::update(const Eigen::Vector2d& v_ne, double vel_std) {
     if (elapsed_ >= options_.settle_s) m.log_weight += -0.5 * y.dot(S_inv * y) - 0.5 * std::log(S.determinant());
     max_log = std::max(max_log, m.log_weight);
   }
+  normalizeWeights(max_log);
+  ++updates_;
+}
+
+void YawGsf::normalizeWeights(double max_log) {
   // Normalize in the log domain; a floor keeps every model alive (a weight of
   // 1e-12 adds at most 1e-12 pi^2 rad^2 to the composite variance).
   double sum = 0.0;
@@ -115,7 +120,30 @@ void YawGsf::update(const Eigen::Vector2d& v_ne, double vel_std) {
     models_[k].log_weight -= log_sum;
     weights_[k] = std::exp(models_[k].log_weight);
   }
-  ++updates_;
+}
+
+void YawGsf::updateNonHolonomic(double lateral_std, const Eigen::Matrix3d& R_v_b) {
+  const double R = lateral_std * lateral_std;
+  double max_log = -1e300;
+  for (Model& m : models_) {
+    const Eigen::Vector3d v_n(m.v_ne.x(), m.v_ne.y(), 0.0);
+    const Eigen::RowVector3d row = R_v_b.row(1) * m.q_n_b.toRotationMatrix().transpose();  // e_y^T R_v_b C_b_n
+    Eigen::Vector4d H = Eigen::Vector4d::Zero();
+    H.head<2>() = row.head<2>().transpose();
+    H[2] = -row.dot(Eigen::Vector3d::UnitZ().cross(v_n));
+    const double y = -row.dot(v_n);
+    const double S = H.dot(m.P * H) + R;
+    const Eigen::Vector4d K = m.P * H / S;
+    const Eigen::Vector4d dx = K * y;
+    m.v_ne += dx.head<2>();
+    m.q_n_b = (quatExp(Eigen::Vector3d(0.0, 0.0, dx[2])) * m.q_n_b).normalized();
+    m.yaw_bias += dx[3];
+    const Eigen::Matrix4d IKH = Eigen::Matrix4d::Identity() - K * H.transpose();
+    m.P = IKH * m.P * IKH.transpose() + R * K * K.transpose();  // Joseph form
+    if (elapsed_ >= options_.settle_s) m.log_weight += -0.5 * y * y / S - 0.5 * std::log(S);
+    max_log = std::max(max_log, m.log_weight);
+  }
+  normalizeWeights(max_log);
 }
 
 double YawGsf::yawChangeSinceStart() const { return wrapPi(yawOf(q_carried_) - yawOf(q_start_)); }

@@ -56,6 +56,12 @@ struct AlignmentOptions {
   std::optional<Timestamp> start;
   // false: the receiver's velocities are not used (the alignment differences the positions).
   bool use_gnss_velocity = true;
+  // A land vehicle (ekf.nhc): the heading estimator also applies the non-holonomic constraint in
+  // the vehicle frame R_v_b, lateral std sqrt(nhc_lateral_std^2 + (nhc_misalignment |v|)^2).
+  bool nhc = false;
+  double nhc_lateral_std = 0.1;     // [m/s]
+  double nhc_misalignment = 0.035;  // [rad] allowance for the mounting and the models' tilt (2 deg)
+  Eigen::Matrix3d nhc_R_v_b = Eigen::Matrix3d::Identity();
 };
 
 struct AlignmentResult {

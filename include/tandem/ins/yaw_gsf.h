@@ -57,6 +57,12 @@ class YawGsf {
   void setAcceleration(const Eigen::Vector3d& a_n) { a_n_ = a_n; }
   // GNSS horizontal velocity at the antenna with its 1-sigma [m/s].
   void update(const Eigen::Vector2d& v_ne, double vel_std);
+  // A land vehicle's non-holonomic constraint: no lateral velocity in the vehicle frame R_v_b
+  // (the IMU's known mounting), lateral_std [m/s]. Per model, z = 0 - e_y^T R_v_b C_b_n v,
+  // H = [e_y^T R_v_b C_b_n (N, E columns), -e_y^T R_v_b C_b_n (e_z x v), 0] (yaw on the left, as the
+  // models' own update). It tells the heading from the velocity alone (a straight road at constant
+  // speed), up to forward/backward, which the accelerations then decide.
+  void updateNonHolonomic(double lateral_std, const Eigen::Matrix3d& R_v_b);
 
   double yaw() const;          // composite [rad], (-pi, pi]
   double yawVariance() const;  // composite [rad^2]
@@ -80,6 +86,9 @@ class YawGsf {
     Eigen::Vector3d tilt_rate_bias = Eigen::Vector3d::Zero();  // [rad/s] body, the tilt loop's integral
     double log_weight = 0.0;
   };
+  // Subtracts max_log from every log weight, floors them and normalizes the weights.
+  void normalizeWeights(double max_log);
+
   YawGsfOptions options_;
   std::vector<Model> models_;
   std::vector<double> weights_;
