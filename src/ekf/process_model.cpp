@@ -1,7 +1,6 @@
 #include "tandem/ekf/process_model.h"
 
 #include <cmath>
-#include <type_traits>
 
 #include "tandem/core/rotation.h"
 #include "tandem/geodesy/earth.h"
@@ -144,41 +143,6 @@ StateMatrix Transition::denseQ() const {
   q.topLeftCorner<kNavDim, kNavDim>() = q_nn;
   q.bottomRightCorner<kSensorDim, kSensorDim>() = q_ss.asDiagonal();
   return q;
-}
-
-void propagateCovariance(const Transition& tr, StateMatrix& P) {
-  // P = [A B; B^T D]; Phi = [Pn Ps; 0 L]:
-  //   A' = (Pn A + Ps B^T) Pn^T + (Pn B + Ps D) Ps^T,  B' = (Pn B + Ps D) L,  D' = L D L.
-  // Ps has four non-zero 3x3 blocks: velocity rows x (ba, sa), attitude rows x (bg, sg).
-  // lazyProduct: coefficient-based products, far cheaper than Eigen's GEMM path at these sizes.
-  using Mat9 = Eigen::Matrix<double, kNavDim, kNavDim>;
-  using Mat9x12 = Eigen::Matrix<double, kNavDim, kSensorDim>;
-  const Mat9 A = P.topLeftCorner<kNavDim, kNavDim>();
-  const Mat9x12 B = P.topRightCorner<kNavDim, kSensorDim>();
-  const Eigen::Matrix<double, kSensorDim, kSensorDim> D = P.bottomRightCorner<kSensorDim, kSensorDim>();
-  const auto ps = [&](int row, int col) { return tr.phi_ns.block<3, 3>(row, col); };
-  // X -> Ps X for a 12-row X, using the sparsity.
-  const auto psTimes = [&](const auto& X) {
-    Eigen::Matrix<double, kNavDim, std::decay_t<decltype(X)>::ColsAtCompileTime> out;
-    out.template topRows<3>().setZero();
-    out.template middleRows<3>(kVel) = ps(kVel, kBa - kBg).lazyProduct(X.template middleRows<3>(kBa - kBg)) +
-                                       ps(kVel, kSa - kBg).lazyProduct(X.template middleRows<3>(kSa - kBg));
-    out.template middleRows<3>(kAtt) = ps(kAtt, 0).lazyProduct(X.template middleRows<3>(0)) +
-                                       ps(kAtt, kSg - kBg).lazyProduct(X.template middleRows<3>(kSg - kBg));
-    return out;
-  };
-  const Mat9 T1 = tr.phi_nn.lazyProduct(A) + psTimes(Eigen::Matrix<double, kSensorDim, kNavDim>(B.transpose()));
-  const Mat9x12 T2 = tr.phi_nn.lazyProduct(B) + psTimes(D);
-  Mat9 A_new = T1.lazyProduct(tr.phi_nn.transpose()) +
-               psTimes(Eigen::Matrix<double, kSensorDim, kNavDim>(T2.transpose())).transpose() + tr.q_nn;
-  A_new = 0.5 * (A_new + A_new.transpose()).eval();
-  const Mat9x12 B_new = T2 * tr.lambda.asDiagonal();
-  Eigen::Matrix<double, kSensorDim, kSensorDim> D_new = tr.lambda.asDiagonal() * D * tr.lambda.asDiagonal();
-  D_new.diagonal() += tr.q_ss;
-  P.topLeftCorner<kNavDim, kNavDim>() = A_new;
-  P.topRightCorner<kNavDim, kSensorDim>() = B_new;
-  P.bottomLeftCorner<kSensorDim, kNavDim>() = B_new.transpose();
-  P.bottomRightCorner<kSensorDim, kSensorDim>() = D_new;
 }
 
 namespace {

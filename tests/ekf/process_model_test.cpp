@@ -17,6 +17,16 @@ namespace {
 
 using units::degToRad;
 
+// L L^T with standard normal L (seeded): a full symmetric positive definite matrix.
+StateMatrix randomCovariance(unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  StateMatrix L;
+  for (int i = 0; i < kStateDim; ++i)
+    for (int j = 0; j < kStateDim; ++j) L(i, j) = normal(rng);
+  return L * L.transpose();
+}
+
 FilterState nominalState(double lat_deg) {
   FilterState s;
   s.nav.t = Timestamp::fromSeconds(1000.0);
@@ -98,12 +108,7 @@ TEST(ProcessModel, PhiMatchesMechanizationDifferences) {
 }
 
 TEST(ProcessModel, BlockPropagationEqualsDenseProduct) {
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  StateMatrix L;
-  for (int i = 0; i < kStateDim; ++i)
-    for (int j = 0; j < kStateDim; ++j) L(i, j) = normal(rng);
-  StateMatrix P = L * L.transpose();
+  StateMatrix P = randomCovariance(11);
   const FilterState s = nominalState(30.0);
   imu::ImuNoise noise;
   const Transition tr = discreteTransition(s.nav, Eigen::Vector3d(0.01, 0.02, 0.3), Eigen::Vector3d(1, 2, -9.8),
@@ -114,6 +119,26 @@ TEST(ProcessModel, BlockPropagationEqualsDenseProduct) {
   EXPECT_LT((P - P.transpose()).norm(), 1e-15 * dense.norm());
   StateVector x = StateVector::Ones();
   EXPECT_LT((propagateError(tr, x) - tr.densePhi() * x).norm(), 1e-13);
+}
+
+TEST(ProcessModel, CovariancePropagationOfAnyTransitionEqualsDenseProduct) {
+  // A Phi without discreteTransition's zeros (dense navigation rows) takes the general path.
+  StateMatrix P = randomCovariance(12);
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Transition tr;
+  for (int i = 0; i < kNavDim; ++i) {
+    for (int j = 0; j < kNavDim; ++j) tr.phi_nn(i, j) = (i == j ? 1.0 : 0.0) + 0.01 * normal(rng);
+    for (int j = 0; j < kSensorDim; ++j) tr.phi_ns(i, j) = 0.01 * normal(rng);
+  }
+  tr.phi_nn(4, 7) = 0.0;  // an exact zero anywhere is skipped
+  for (int j = 0; j < kSensorDim; ++j) tr.lambda[j] = 1.0 - 1e-4 * (j + 1);
+  tr.q_nn = 1e-6 * Eigen::Matrix<double, kNavDim, kNavDim>::Identity();
+  tr.q_ss.setConstant(1e-8);
+  const StateMatrix dense = tr.densePhi() * P * tr.densePhi().transpose() + tr.denseQ();
+  propagateCovariance(tr, P);
+  EXPECT_LT((P - dense).norm(), 1e-12 * dense.norm());
+  EXPECT_LT((P - P.transpose()).norm(), 1e-15 * dense.norm());
 }
 
 TEST(ProcessModel, BlockBackpropagationEqualsDenseProduct) {
