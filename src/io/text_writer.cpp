@@ -5,10 +5,12 @@
 
 #include <csignal>
 
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 #include <utility>
 
 #include "pending_files_registry.h"
@@ -106,37 +108,53 @@ constexpr char kDigitPairs[] =
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
-// Writes sign, the digits of `scaled` with a point before the last `decimals` digits (at least one
-// digit before it) to out; returns the end. out must have 48 bytes of room.
-char* writeScaled(long long scaled, int decimals, char* out) {
-  // Digits right-aligned at the end of the first half of `digits`, so that fixed 24-byte copies from
-  // anywhere in that half stay inside the array (fixed-size copies compile to a few moves).
-  char digits[48] = {};
-  char* const end = digits + 24;
-  char* p = end;
-  unsigned long long m = static_cast<unsigned long long>(scaled < 0 ? -scaled : scaled);
-  while (m >= 100) {
-    const unsigned pair = static_cast<unsigned>(m % 100);
-    m /= 100;
-    p -= 2;
-    std::memcpy(p, kDigitPairs + 2 * pair, 2);
-  }
-  if (m >= 10) {
-    p -= 2;
-    std::memcpy(p, kDigitPairs + 2 * m, 2);
-  } else {
-    *--p = static_cast<char>('0' + m);
-  }
-  while (end - p < decimals + 1) *--p = '0';  // "0.000123": zeros up to the first significant digit
-  const auto n = static_cast<std::size_t>(end - p);
-  const std::size_t whole = n - static_cast<std::size_t>(decimals);
+// Writes the sign, the whole part of |scaled| / 10^kDecimals and its kDecimals digits after the point
+// (zero-padded: "0.000123") to out; returns the end. out must have 48 bytes of room. The divisor is a
+// constant per instantiation (a multiply, not a division), the decimals are a fixed-width field.
+template <int kDecimals>
+char* writeScaled(long long scaled, char* out) {
+  constexpr unsigned long long kScale = [] {
+    unsigned long long p = 1;
+    for (int i = 0; i < kDecimals; ++i) p *= 10;
+    return p;
+  }();
+  const unsigned long long magnitude = scaled < 0 ? 0ULL - static_cast<unsigned long long>(scaled)
+                                                  : static_cast<unsigned long long>(scaled);
   if (scaled < 0) *out++ = '-';
-  std::memcpy(out, p, 24);  // the whole digits (and more)
-  if (decimals == 0) return out + n;
-  std::memcpy(out + whole + 1, p + whole, 24);  // the decimals, one place on
-  out[whole] = '.';
-  return out + n + 1;
+  const unsigned long long whole = magnitude / kScale;
+  if (whole < 10) {  // the common cases without to_chars' length computation
+    *out++ = static_cast<char>('0' + whole);
+  } else if (whole < 100) {
+    std::memcpy(out, kDigitPairs + 2 * whole, 2);
+    out += 2;
+  } else {
+    out = std::to_chars(out, out + 24, whole).ptr;
+  }
+  if constexpr (kDecimals == 0) {
+    return out;
+  } else {
+    // Below 10^9 the digits fit 32 bits (cheaper divisions by 100).
+    using Digits = std::conditional_t<(kDecimals <= 9), unsigned, unsigned long long>;
+    Digits fraction = static_cast<Digits>(magnitude % kScale);
+    *out = '.';
+    char* const end = out + 1 + kDecimals;
+    char* p = end;
+    for (int i = 0; i < kDecimals / 2; ++i) {
+      p -= 2;
+      std::memcpy(p, kDigitPairs + 2 * (fraction % 100), 2);
+      fraction /= 100;
+    }
+    if constexpr (kDecimals % 2 == 1) *--p = static_cast<char>('0' + fraction);
+    return end;
+  }
 }
+
+using ScaledWriter = char* (*)(long long, char*);
+template <int... kDecimals>
+constexpr std::array<ScaledWriter, sizeof...(kDecimals)> scaledWriters(std::integer_sequence<int, kDecimals...>) {
+  return {&writeScaled<kDecimals>...};
+}
+constexpr auto kScaledWriters = scaledWriters(std::make_integer_sequence<int, 17>{});  // 0 to 16 decimals
 
 }  // namespace
 
@@ -154,7 +172,7 @@ void AtomicTextFile::appendFixed(double value, int decimals) {
     const double scaled_value = value * kPow10[decimals];
     // Round half away from zero without the libm call.
     const long long scaled = static_cast<long long>(scaled_value < 0 ? scaled_value - 0.5 : scaled_value + 0.5);
-    size_ += static_cast<std::size_t>(writeScaled(scaled, decimals, out) - out);
+    size_ += static_cast<std::size_t>(kScaledWriters[decimals](scaled, out) - out);
     return;
   }
   const auto result = std::to_chars(out, out + kMax, value, std::chars_format::fixed, decimals);
