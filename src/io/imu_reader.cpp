@@ -71,21 +71,34 @@ Result<imu::ImuLog> readImuIncrements(const std::string& path, double nominal_ra
   log.reserve(reader.sizeBytes() / 64);
   detail::TimeSequenceChecker times(reader, nominal_rate_hz, rep);
   const double first_dt = 1.0 / nominal_rate_hz;
+  // One row's checks and sample, for both the fast and the general parse.
+  const auto accept = [&](Timestamp t, const double* values) -> std::optional<Error> {
+    imu::ImuSample sample;
+    sample.t = t;
+    if (auto e = times.check(sample.t)) return e;
+    sample.dt = log.empty() ? first_dt : secondsBetween(log.back().t, sample.t);
+    sample.dtheta_b = Eigen::Vector3d(values[0], values[1], values[2]);
+    sample.dv_b = Eigen::Vector3d(values[3], values[4], values[5]);
+    if (sample.dt > 0.0) {
+      if (auto e = checkPhysical(reader, sample.dtheta_b / sample.dt, sample.dv_b / sample.dt)) return e;
+    }
+    log.push_back(sample);
+    return std::nullopt;
+  };
   const std::optional<Error> error = detail::forEachDataRow(
-      reader, rep, 7, kIncrementLayout,
-      [&](const std::vector<std::string_view>& fields) -> std::optional<Error> {
-        imu::ImuSample sample;
+      reader, rep, 7, kIncrementLayout, 7,
+      [&](std::string_view line, std::optional<Error>& row_error) {
+        std::int64_t t_ns = 0;
         double values[6];
-        if (auto e = parseSixAfterTime(reader, fields, kIncrementNames, sample.t, values)) return e;
-        if (auto e = times.check(sample.t)) return e;
-        sample.dt = log.empty() ? first_dt : secondsBetween(log.back().t, sample.t);
-        sample.dtheta_b = Eigen::Vector3d(values[0], values[1], values[2]);
-        sample.dv_b = Eigen::Vector3d(values[3], values[4], values[5]);
-        if (sample.dt > 0.0) {
-          if (auto e = checkPhysical(reader, sample.dtheta_b / sample.dt, sample.dv_b / sample.dt)) return e;
-        }
-        log.push_back(sample);
-        return std::nullopt;
+        if (!detail::parseTimeAndFiniteNumbers(line, 6, t_ns, values)) return false;
+        row_error = accept(Timestamp::fromNanoseconds(t_ns), values);
+        return true;
+      },
+      [&](const std::vector<std::string_view>& fields) -> std::optional<Error> {
+        Timestamp t;
+        double values[6];
+        if (auto e = parseSixAfterTime(reader, fields, kIncrementNames, t, values)) return e;
+        return accept(t, values);
       });
   if (error) return *error;
   if (log.empty()) return noData(reader, kIncrementLayout);

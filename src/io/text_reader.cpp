@@ -224,6 +224,30 @@ std::optional<std::int64_t> parseTimeNs(std::string_view field) {
   return std::llround(*seconds * 1e9);
 }
 
+bool parseTimeAndFiniteNumbers(std::string_view line, std::size_t count, std::int64_t& t_ns, double* values) {
+  const char* p = line.data();
+  const char* const end = p + line.size();
+  while (p < end && isSpace(*p)) ++p;
+  const char* const time_start = p;
+  while (p < end && classOf(*p) == kOther) ++p;
+  if (p == time_start) return false;  // blank, or a leading comma
+  const std::optional<std::int64_t> t = parseTimeNs(std::string_view(time_start, static_cast<std::size_t>(p - time_start)));
+  if (!t) return false;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (p == end || !isSpace(*p)) return false;  // a comma, or too few fields
+    while (p < end && isSpace(*p)) ++p;
+    // from_chars stops where parseDouble's field would end only if a separator or the end follows.
+    const auto [stop, ec] = std::from_chars(p, end, values[k]);
+    if (ec != std::errc() || stop == p || (stop < end && classOf(*stop) != kSpace) || !std::isfinite(values[k])) {
+      return false;
+    }
+    p = stop;
+  }
+  while (p < end && isSpace(*p)) ++p;
+  t_ns = *t;
+  return p == end;
+}
+
 std::string printable(std::string_view text) {
   std::string out;
   out.reserve(text.size());

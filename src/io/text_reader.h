@@ -94,19 +94,40 @@ std::optional<std::string> parseFiniteColumns(const std::vector<std::string_view
                                               std::size_t first, std::size_t count,
                                               const char* const* names, double* out);
 
+// Reads a data row of exactly 1 + count whitespace-separated fields, a time and `count` finite
+// numbers, without splitting it: true when the line is exactly that (then t_ns and values are what
+// parseTimeNs and parseFiniteColumns give for the fields the splitter finds); false for anything else
+// (commas, other field counts, blank and comment lines, text the general path reports).
+bool parseTimeAndFiniteNumbers(std::string_view line, std::size_t count, std::int64_t& t_ns, double* values);
+
 // Iterates the data rows from the reader's position: blank lines are skipped,
 // '#'/'%' lines are counted in report.comment_lines, every data row must have
 // at least min_fields fields and as many as the first data row. on_row(fields)
 // returns an error to stop. Returns the first error, if any; `layout` names
 // the expected columns in messages.
-template <typename OnRow>
+// fast_row(line, error) may take a row first (returning true, with error set when the row is bad)
+// while the rows have fast_fields fields; a row it leaves (false) goes through the splitter and on_row.
+template <typename FastRow, typename OnRow>
 std::optional<Error> forEachDataRow(LineReader& reader, ReadReport& report, std::size_t min_fields,
-                                    const char* layout, OnRow&& on_row) {
+                                    const char* layout, std::size_t fast_fields, FastRow&& fast_row,
+                                    OnRow&& on_row) {
   std::string_view line;
   std::vector<std::string_view> fields;
   std::size_t expected_fields = 0;
   long first_line = 0;
   while (reader.next(line)) {
+    if (fast_fields >= min_fields && (expected_fields == 0 || expected_fields == fast_fields)) {
+      std::optional<Error> error;
+      if (fast_row(line, error)) {
+        if (error) return error;
+        if (expected_fields == 0) {
+          expected_fields = fast_fields;
+          first_line = reader.lineNumber();
+        }
+        ++report.rows;
+        continue;
+      }
+    }
     if (isBlank(line)) continue;
     if (isComment(line)) {
       ++report.comment_lines;
@@ -129,6 +150,13 @@ std::optional<Error> forEachDataRow(LineReader& reader, ReadReport& report, std:
   }
   if (reader.readFailed()) return reader.error("read error after this line");
   return std::nullopt;
+}
+
+template <typename OnRow>
+std::optional<Error> forEachDataRow(LineReader& reader, ReadReport& report, std::size_t min_fields,
+                                    const char* layout, OnRow&& on_row) {
+  return forEachDataRow(reader, report, min_fields, layout, 0,
+                        [](std::string_view, std::optional<Error>&) { return false; }, on_row);
 }
 
 // Checks values[0 .. count) > 0 (they are finite already); columns are

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "../../src/io/text_writer.h"
 #include "io_test_support.h"
@@ -56,6 +57,41 @@ TEST(ParseDouble, WholeFieldOnly) {
   EXPECT_FALSE(parseDouble("").has_value());
   EXPECT_TRUE(std::isinf(*parseDouble("1e999")));  // overflow: a value the callers reject as non-finite
   EXPECT_EQ(*parseDouble("1e-320"), 1e-320);  // denormal: a value, not an error
+}
+
+// The general path's reading of a row: the fields the splitter finds, the time and six finite numbers.
+bool generalRow(std::string_view line, std::int64_t& t_ns, double* values) {
+  std::vector<std::string_view> fields;
+  splitFields(line, fields);
+  if (fields.size() != 7) return false;
+  const std::optional<std::int64_t> t = parseTimeNs(fields[0]);
+  if (!t || parseFiniteColumns(fields, 1, 6, nullptr, values)) return false;
+  t_ns = *t;
+  return true;
+}
+
+TEST(ParseTimeAndFiniteNumbers, TakesOnlyRowsTheGeneralPathReadsTheSame) {
+  const char* const lines[] = {
+      "100000.005 6.188029667353392e-06 -2.6e-06 3.6e-06 0.000122 0.00016 -0.0485",
+      "  1.5\t1 2 3 4 5 6  ", "1.5 1 2 3 4 5 6\r", "1 -0 0.0 1e300 -1e-300 4.9e-324 17",
+      "1 1 2 3 4 5", "1 1 2 3 4 5 6 7", "1,1,2,3,4,5,6", "1 1 2 3 4 5 ,6", "1 +1 2 3 4 5 6",
+      "1 nan 2 3 4 5 6", "1 inf 2 3 4 5 6", "1 1e999 2 3 4 5 6", "1 1x 2 3 4 5 6", "1 1e 2 3 4 5 6",
+      "x 1 2 3 4 5 6", "# 1 2 3 4 5 6", "", "   ", "1e2 1 2 3 4 5 6", "1 .5 2. 3 4 5 6", "1 - 2 3 4 5 6"};
+  for (const char* text : lines) {
+    std::int64_t fast_t = 0, general_t = 0;
+    double fast[6], general[6];
+    if (!parseTimeAndFiniteNumbers(text, 6, fast_t, fast)) continue;  // the general path decides
+    ASSERT_TRUE(generalRow(text, general_t, general)) << text;
+    EXPECT_EQ(fast_t, general_t) << text;
+    for (int k = 0; k < 6; ++k) EXPECT_EQ(std::memcmp(&fast[k], &general[k], sizeof(double)), 0) << text;
+  }
+  std::int64_t t = 0;
+  double v[6];
+  EXPECT_TRUE(parseTimeAndFiniteNumbers(lines[0], 6, t, v));  // the common row is taken
+  EXPECT_EQ(t, 100000005000000LL);
+  for (const char* rejected : {"1,1,2,3,4,5,6", "1 +1 2 3 4 5 6", "1 nan 2 3 4 5 6", "1 1 2 3 4 5 6 7", ""}) {
+    EXPECT_FALSE(parseTimeAndFiniteNumbers(rejected, 6, t, v)) << rejected;
+  }
 }
 
 TEST(FormatSeconds, TrimsToAtLeastThreeDecimals) {
