@@ -27,15 +27,13 @@ using Columns = std::integer_sequence<int, K...>;
 // U(i, k): Phi's navigation row i.
 double u(const Transition& tr, int i, int k) { return k < kNavDim ? tr.phi_nn(i, k) : tr.phi_ns(i, k - kNavDim); }
 
-// out = sum over k in K of U(i, k) X.col(k), ascending k, over X's rows (one loop over the
+// out[0 .. rows of X) = sum over k in K of U(i, k) X.col(k), ascending k (one loop over the
 // contiguous columns: the compiler keeps the sum in registers and uses whole SIMD packets).
-template <typename X, typename Out, int... K>
-void rowTimes(const Transition& tr, int i, const X& x, Columns<K...>, Out&& out) {
+template <typename X, int... K>
+void rowTimes(const Transition& tr, int i, const X& x, Columns<K...>, double* out) {
   constexpr int kRows = X::RowsAtCompileTime;
   const double* const data = x.data();
-  double sum[kRows];
-  for (int r = 0; r < kRows; ++r) sum[r] = (... + (u(tr, i, K) * data[K * kRows + r]));
-  for (int r = 0; r < kRows; ++r) out[r] = sum[r];
+  for (int r = 0; r < kRows; ++r) out[r] = (... + (u(tr, i, K) * data[K * kRows + r]));
 }
 
 // The nonzero columns of U's rows for every discreteTransition (the structure above).
@@ -48,8 +46,8 @@ template <int kVelColumn>
 using AttRow = Columns<kPos, kPos + 2, kVelColumn, kAtt, kAtt + 1, kAtt + 2, kBg, kBg + 1, kBg + 2, kSg, kSg + 1,
                        kSg + 2>;
 
-template <typename X, typename Out>
-void structuredRowTimes(const Transition& tr, int i, const X& x, Out&& out) {
+template <typename X>
+void structuredRowTimes(const Transition& tr, int i, const X& x, double* out) {
   switch (i) {
     case kPos: return rowTimes(tr, i, x, PosNorth{}, out);
     case kPos + 1: return rowTimes(tr, i, x, PosEast{}, out);
@@ -69,7 +67,7 @@ Mat9x21 structuralZeros() {
   marker.phi_ns = ones.rightCols<kSensorDim>();
   const StateMatrix identity = StateMatrix::Identity();
   Mat21x9 kept;
-  for (int i = 0; i < kNavDim; ++i) structuredRowTimes(marker, i, identity, kept.col(i));
+  for (int i = 0; i < kNavDim; ++i) structuredRowTimes(marker, i, identity, kept.col(i).data());
   // kept(i, k) = 1 exactly where row i keeps column k (a sum of unit vectors).
   return Mat9x21::Ones() - kept.transpose();
 }
@@ -83,40 +81,46 @@ bool hasStructure(const Transition& tr) {
 }
 
 // The same sums over the nonzeros of any U.
-template <typename X, typename Out>
-void generalRowTimes(const Transition& tr, int i, const X& x, Out&& out) {
+template <typename X>
+void generalRowTimes(const Transition& tr, int i, const X& x, double* out) {
   using Column = Eigen::Matrix<double, X::RowsAtCompileTime, 1>;
   Column sum = Column::Zero();
   for (int k = 0; k < kStateDim; ++k) {
     if (u(tr, i, k) != 0.0) sum += u(tr, i, k) * x.col(k);
   }
-  out = sum;
+  Eigen::Map<Column> result(out);
+  result = sum;
 }
 
 template <bool kStructured>
 void propagate(const Transition& tr, StateMatrix& P) {
-  const auto times = [&](int i, const auto& x, auto&& out) {
+  const auto times = [&](int i, const auto& x, double* out) {
     if constexpr (kStructured) {
       structuredRowTimes(tr, i, x, out);
     } else {
       generalRowTimes(tr, i, x, out);
     }
   };
-  Mat21x9 Wt;  // W^T
-  for (int i = 0; i < kNavDim; ++i) times(i, P, Wt.col(i));
-  const Mat9x21 W = Wt.transpose();
+  Mat9x21 W;
+  Eigen::Matrix<double, kSensorDim, kNavDim> Bt_new;  // B'^T = L W_s^T
+  for (int i = 0; i < kNavDim; ++i) {
+    Eigen::Matrix<double, kStateDim, 1> w_i;  // row i of W
+    times(i, P, w_i.data());
+    W.row(i) = w_i.transpose();
+    Bt_new.col(i) = tr.lambda.cwiseProduct(w_i.tail<kSensorDim>());
+  }
   Eigen::Matrix<double, kNavDim, kNavDim> A_new;
-  for (int j = 0; j < kNavDim; ++j) times(j, W, A_new.col(j));
+  for (int j = 0; j < kNavDim; ++j) times(j, W, A_new.col(j).data());
   A_new += tr.q_nn;
-  A_new = 0.5 * (A_new + A_new.transpose()).eval();
-  const Eigen::Matrix<double, kNavDim, kSensorDim> B_new = W.rightCols<kSensorDim>() * tr.lambda.asDiagonal();
-  Eigen::Matrix<double, kSensorDim, kSensorDim> D_new =
-      tr.lambda.asDiagonal() * P.bottomRightCorner<kSensorDim, kSensorDim>() * tr.lambda.asDiagonal();
-  D_new.diagonal() += tr.q_ss;
-  P.topLeftCorner<kNavDim, kNavDim>() = A_new;
-  P.topRightCorner<kNavDim, kSensorDim>() = B_new;
-  P.bottomLeftCorner<kSensorDim, kNavDim>() = B_new.transpose();
-  P.bottomRightCorner<kSensorDim, kSensorDim>() = D_new;
+  // W is complete: P's old blocks are no longer read. D' = L D L + diag(q_ss) in place.
+  for (int c = 0; c < kSensorDim; ++c) {
+    auto d = P.col(kNavDim + c).tail<kSensorDim>();
+    d = tr.lambda.cwiseProduct(d) * tr.lambda[c];
+    d[c] += tr.q_ss[c];
+  }
+  P.topLeftCorner<kNavDim, kNavDim>() = 0.5 * (A_new + A_new.transpose());
+  P.topRightCorner<kNavDim, kSensorDim>() = W.rightCols<kSensorDim>() * tr.lambda.asDiagonal();
+  P.bottomLeftCorner<kSensorDim, kNavDim>() = Bt_new;
 }
 
 }  // namespace
