@@ -41,6 +41,7 @@ Eigen::Quaterniond quatFromEuler(const Eigen::Vector3d& rpy) {
 }
 
 double wrapPi(double angle) {
+  if (angle > -units::kPi && angle <= units::kPi) return angle;  // what the remainder below gives
   double a = std::remainder(angle, 2.0 * units::kPi);  // in [-pi, pi]
   if (a <= -units::kPi) a += 2.0 * units::kPi;
   return a;

@@ -45,8 +45,11 @@ constexpr int kAngleDecimals = 9;
 void appendState(detail::AtomicTextFile& out, const NavState& s, char sep) {
   out.appendFixed(s.p_llh.x() * units::kRadToDeg, kLatLonDecimals);
   out.appendChar(sep);
-  // Longitude in (-180, 180] however far the integration has wound it (across the antimeridian).
-  out.appendFixed(std::remainder(s.p_llh.y(), 2.0 * units::kPi) * units::kRadToDeg, kLatLonDecimals);
+  // Longitude in (-180, 180] however far the integration has wound it (across the antimeridian);
+  // remainder(x, 2 pi) is x itself for |x| <= pi (the quotient rounds to 0).
+  const double lon = s.p_llh.y();
+  const double lon_wrapped = std::abs(lon) <= units::kPi ? lon : std::remainder(lon, 2.0 * units::kPi);
+  out.appendFixed(lon_wrapped * units::kRadToDeg, kLatLonDecimals);
   out.appendChar(sep);
   out.appendFixed(s.p_llh.z(), kHeightDecimals);
   for (int k = 0; k < 3; ++k) {
