@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 namespace tandem::imu {
 namespace {
@@ -57,9 +58,9 @@ PlausibilityReport checkPlausibility(const ImuLog& log, double nominal_rate_hz, 
     if (w > kMaxGyroFullScale && gyro_over++ == 0) first_gyro_over = static_cast<long>(k);
     if (f > kMaxAccelFullScale && accel_over++ == 0) first_accel_over = static_cast<long>(k);
   }
-  r.median_force = percentile(force, 0.5);
-  r.p99_rate = percentile(rate, 0.99);
-  r.median_dt = percentile(dt, 0.5);
+  r.median_force = percentile(std::move(force), 0.5);  // each vector's last use: no copy
+  r.p99_rate = percentile(std::move(rate), 0.99);
+  r.median_dt = percentile(std::move(dt), 0.5);
   const double nominal_dt = nominal_rate_hz > 0.0 ? 1.0 / nominal_rate_hz : 0.0;
   const double period = r.median_dt > 0.0 ? r.median_dt : nominal_dt;
   if (!(r.median_force >= kMinMedianForce && r.median_force <= kMaxMedianForce)) {
