@@ -27,10 +27,19 @@ using Columns = std::integer_sequence<int, K...>;
 // U(i, k): Phi's navigation row i.
 double u(const Transition& tr, int i, int k) { return k < kNavDim ? tr.phi_nn(i, k) : tr.phi_ns(i, k - kNavDim); }
 
+// On x86-64 the row products are also compiled for AVX, chosen at load time when the CPU has it:
+// twice the doubles per instruction, the same sums (each element's products and additions in the
+// same order, rounded one by one: AVX without FMA changes no result).
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#define TANDEM_AVX_CLONES __attribute__((target_clones("avx", "default")))
+#else
+#define TANDEM_AVX_CLONES
+#endif
+
 // out[0 .. rows of X) = sum over k in K of U(i, k) X.col(k), ascending k (one loop over the
 // contiguous columns: the compiler keeps the sum in registers and uses whole SIMD packets).
 template <typename X, int... K>
-void rowTimes(const Transition& tr, int i, const X& x, Columns<K...>, double* out) {
+TANDEM_AVX_CLONES void rowTimes(const Transition& tr, int i, const X& x, Columns<K...>, double* out) {
   constexpr int kRows = X::RowsAtCompileTime;
   const double* const data = x.data();
   for (int r = 0; r < kRows; ++r) out[r] = (... + (u(tr, i, K) * data[K * kRows + r]));
