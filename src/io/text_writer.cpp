@@ -127,6 +127,10 @@ char* writeScaled(long long scaled, char* out) {
   } else if (whole < 100) {
     std::memcpy(out, kDigitPairs + 2 * whole, 2);
     out += 2;
+  } else if (whole < 1000) {
+    *out = static_cast<char>('0' + whole / 100);
+    std::memcpy(out + 1, kDigitPairs + 2 * (whole % 100), 2);
+    out += 3;
   } else {
     out = std::to_chars(out, out + 24, whole).ptr;
   }
