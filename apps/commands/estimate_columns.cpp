@@ -18,11 +18,14 @@ const std::vector<std::string>& estimateColumnNames() {
   return names;
 }
 
+namespace {
+
+// The columns (`out` resized) with rpy = eulerFromQuat(state.nav.q_n_b).
 void estimateColumns(const ekf::FilterState& state, const Eigen::Matrix<double, ekf::kNavDim, ekf::kNavDim>& P,
-                     std::vector<double>& out) {
+                     const Eigen::Vector3d& rpy, std::vector<double>& out) {
   out.resize(estimateColumnNames().size());
   for (int i = 0; i < 6; ++i) out[i] = std::sqrt(P(i, i));
-  const Eigen::Matrix3d J = eulerJacobianLeft(state.nav.q_n_b);
+  const Eigen::Matrix3d J = eulerJacobianLeft(state.nav.q_n_b, rpy);
   const Eigen::Matrix3d P_euler = J * P.block<3, 3>(ekf::kAtt, ekf::kAtt) * J.transpose();
   for (int i = 0; i < 3; ++i) out[6 + i] = std::sqrt(P_euler(i, i)) * units::kRadToDeg;
   const ekf::SensorErrors& s = state.sensors;
@@ -32,6 +35,15 @@ void estimateColumns(const ekf::FilterState& state, const Eigen::Matrix<double, 
     out[15 + i] = s.gyro_scale[i] / units::kPpm;
     out[18 + i] = s.accel_scale[i] / units::kPpm;
   }
+}
+
+}  // namespace
+
+void writeEstimate(io::TrajectoryWriter& writer, const ekf::FilterState& state,
+                   const Eigen::Matrix<double, ekf::kNavDim, ekf::kNavDim>& P_nav, std::vector<double>& extra) {
+  const Eigen::Vector3d rpy = eulerFromQuat(state.nav.q_n_b);
+  estimateColumns(state, P_nav, rpy, extra);
+  writer.write(state.nav, rpy, extra);
 }
 
 }  // namespace tandem::app

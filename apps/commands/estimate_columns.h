@@ -5,13 +5,14 @@
 #include <vector>
 
 #include "tandem/ekf/error_state.h"
+#include "tandem/io/trajectory_io.h"
 
 namespace tandem::app {
 
 const std::vector<std::string>& estimateColumnNames();
-// Fills `out` (resized) for one epoch from the state and the navigation block
-// (position, velocity, attitude) of its covariance.
-void estimateColumns(const ekf::FilterState& state, const Eigen::Matrix<double, ekf::kNavDim, ekf::kNavDim>& P_nav,
-                     std::vector<double>& out);
+// Writes one epoch: the state and these columns, from the navigation block (position, velocity,
+// attitude) of its covariance (`extra`: the reused row buffer); the Euler angles computed once for both.
+void writeEstimate(io::TrajectoryWriter& writer, const ekf::FilterState& state,
+                   const Eigen::Matrix<double, ekf::kNavDim, ekf::kNavDim>& P_nav, std::vector<double>& extra);
 
 }  // namespace tandem::app

@@ -133,9 +133,7 @@ class CsvObserver : public ekf::FilterObserver {
       : writer_(writer), innovations_(innovations) {}
   void onOutput(const ekf::Ekf& ekf) override {
     if (writer_ == nullptr) return;
-    const ekf::FilterState s = ekf.estimate();
-    estimateColumns(s, ekf.covariance().topLeftCorner<ekf::kNavDim, ekf::kNavDim>(), extra_);
-    writer_->write(s.nav, extra_);
+    writeEstimate(*writer_, ekf.estimate(), ekf.covariance().topLeftCorner<ekf::kNavDim, ekf::kNavDim>(), extra_);
   }
   void onGnss(const ekf::Ekf& ekf, const GnssEpoch& epoch, const ekf::UpdateResult& r) override {
     if (innovations_ == nullptr) return;
@@ -372,8 +370,7 @@ Status runFilterEstimators(const io::RunConfig& config, const RunInputs& inputs,
     recorder->smooth(  // streamed in time order; a non-finite epoch stops it and nothing is committed
         [&](const ekf::SmoothedEpoch& e) {
           if (health = smoothedHealth(e); !health) return false;
-          estimateColumns(e.state, e.P_nav, extra);
-          w.value().write(e.state.nav, extra);
+          writeEstimate(w.value(), e.state, e.P_nav, extra);
           ++smoothed;
           return true;
         },

@@ -46,8 +46,7 @@ void keepFreedMemory() {
 // A sink that writes the filter's CSV columns.
 smoother::OutputSink csvSink(io::TrajectoryWriter& writer, std::vector<double>& extra) {
   return [&writer, &extra](const ekf::FilterState& s, const ekf::StateMatrix& P) {
-    estimateColumns(s, P.topLeftCorner<ekf::kNavDim, ekf::kNavDim>(), extra);
-    writer.write(s.nav, extra);
+    writeEstimate(writer, s, P.topLeftCorner<ekf::kNavDim, ekf::kNavDim>(), extra);
   };
 }
 

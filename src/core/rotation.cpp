@@ -88,8 +88,9 @@ Eigen::Matrix3d rightJacobianInvSO3(const Eigen::Vector3d& v) {
 
 namespace tandem {
 
-Eigen::Matrix3d eulerJacobianLeft(const Eigen::Quaterniond& q_n_b) {
-  const Eigen::Vector3d rpy = eulerFromQuat(q_n_b);
+Eigen::Matrix3d eulerJacobianLeft(const Eigen::Quaterniond& q_n_b) { return eulerJacobianLeft(q_n_b, eulerFromQuat(q_n_b)); }
+
+Eigen::Matrix3d eulerJacobianLeft(const Eigen::Quaterniond& q_n_b, const Eigen::Vector3d& rpy) {
   const double sr = std::sin(rpy.x()), cr = std::cos(rpy.x());
   const double sp = std::sin(rpy.y()), cp = std::cos(rpy.y());
   Eigen::Matrix3d W;

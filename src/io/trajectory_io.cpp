@@ -30,8 +30,8 @@ constexpr const char* kNavNames[] = {"lat [deg]", "lon [deg]", "h [m]",       "v
 
 // Roll, pitch, yaw in degrees, yaw in (-180, 180] AFTER rounding to the
 // printed precision (so -179.9999999999 prints as 180, never as -180).
-Eigen::Vector3d eulerDegForPrint(const Eigen::Quaterniond& q_n_b, int decimals) {
-  Eigen::Vector3d rpy = eulerFromQuat(q_n_b) * units::kRadToDeg;
+Eigen::Vector3d eulerDegForPrint(const Eigen::Vector3d& rpy_rad, int decimals) {
+  Eigen::Vector3d rpy = rpy_rad * units::kRadToDeg;
   const double half_unit = 0.5 * std::pow(10.0, -decimals);
   if (rpy.z() <= -180.0 + half_unit) rpy.z() += 360.0;
   return rpy;
@@ -42,7 +42,7 @@ constexpr int kHeightDecimals = 5;
 constexpr int kVelocityDecimals = 6;
 constexpr int kAngleDecimals = 9;
 
-void appendState(detail::AtomicTextFile& out, const NavState& s, char sep) {
+void appendState(detail::AtomicTextFile& out, const NavState& s, const Eigen::Vector3d& rpy_rad, char sep) {
   out.appendFixed(s.p_llh.x() * units::kRadToDeg, kLatLonDecimals);
   out.appendChar(sep);
   // Longitude in (-180, 180] however far the integration has wound it (across the antimeridian);
@@ -56,7 +56,7 @@ void appendState(detail::AtomicTextFile& out, const NavState& s, char sep) {
     out.appendChar(sep);
     out.appendFixed(s.v_eb_n[k], kVelocityDecimals);
   }
-  const Eigen::Vector3d rpy_deg = eulerDegForPrint(s.q_n_b, kAngleDecimals);
+  const Eigen::Vector3d rpy_deg = eulerDegForPrint(rpy_rad, kAngleDecimals);
   for (int k = 0; k < 3; ++k) {
     out.appendChar(sep);
     out.appendFixed(rpy_deg[k], kAngleDecimals);
@@ -223,13 +223,17 @@ TrajectoryWriter& TrajectoryWriter::operator=(TrajectoryWriter&&) noexcept = def
 TrajectoryWriter::~TrajectoryWriter() = default;
 
 void TrajectoryWriter::write(const NavState& state, const std::vector<double>& extra) {
+  write(state, eulerFromQuat(state.q_n_b), extra);
+}
+
+void TrajectoryWriter::write(const NavState& state, const Eigen::Vector3d& rpy, const std::vector<double>& extra) {
   TANDEM_ASSERT(impl_ && !impl_->committed, "TrajectoryWriter::write after commit or move");
   TANDEM_ASSERT(extra.size() == impl_->extra_count, "TrajectoryWriter::write: wrong number of extra values");
   detail::AtomicTextFile& out = impl_->file;
   if (impl_->format == Format::kTandemCsv) {
     out.appendSeconds(state.t);
     out.appendChar(',');
-    appendState(out, state, ',');
+    appendState(out, state, rpy, ',');
     for (double value : extra) {
       out.appendChar(',');
       out.appendFixed(value, kExtraDecimals);
@@ -245,7 +249,7 @@ void TrajectoryWriter::write(const NavState& state, const std::vector<double>& e
     out.appendChar(' ');
     out.appendSeconds(Timestamp::fromNanoseconds(ns));
     out.appendChar(' ');
-    appendState(out, state, ' ');
+    appendState(out, state, rpy, ' ');
   }
   out.endLine();
 }

@@ -76,5 +76,7 @@ namespace tandem {
 // matrix, w_b = W(roll, pitch) d[roll, pitch, yaw]/dt (Titterton & Weston eq. 3.52).
 // Singular at |pitch| = 90 deg.
 Eigen::Matrix3d eulerJacobianLeft(const Eigen::Quaterniond& q_n_b);
+// The same with rpy = eulerFromQuat(q_n_b) already at hand (the same result).
+Eigen::Matrix3d eulerJacobianLeft(const Eigen::Quaterniond& q_n_b, const Eigen::Vector3d& rpy);
 
 }  // namespace tandem

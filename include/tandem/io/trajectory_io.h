@@ -51,6 +51,8 @@ class TrajectoryWriter {
 
   // extra.size() must equal the number of extra columns (asserted).
   void write(const NavState& state, const std::vector<double>& extra = {});
+  // The same with rpy = eulerFromQuat(state.q_n_b) [rad] already at hand (the same text).
+  void write(const NavState& state, const Eigen::Vector3d& rpy, const std::vector<double>& extra);
   Status commit();
 
  private:
