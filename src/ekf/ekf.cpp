@@ -60,7 +60,7 @@ void Ekf::propagate(const imu::ImuSample& raw) {
   recent_count_ = std::min(recent_count_ + 1, kRateRing);
   if (options_.zupt) detector_.add(sample);
   const Eigen::Vector3d f_ib_b = sample.dv_b / sample.dt;
-  transition_ = discreteTransition(nominal_.nav, w_ib_b_, f_ib_b, sample.dt, options_.noise);
+  discreteTransition(nominal_.nav, w_ib_b_, f_ib_b, sample.dt, options_.noise, transition_);
   mech_.update(sample);
   nominal_.nav = mech_.state();
   propagateCovariance(transition_, P_);

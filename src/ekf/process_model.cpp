@@ -114,8 +114,14 @@ NavRows navRows(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b) {
 
 Transition discreteTransition(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b, double dt,
                               const imu::ImuNoise& noise) {
-  const NavRows F = navRows(nav, w_ib_b, f_ib_b);
   Transition tr;
+  discreteTransition(nav, w_ib_b, f_ib_b, dt, noise, tr);
+  return tr;
+}
+
+void discreteTransition(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b, double dt,
+                        const imu::ImuNoise& noise, Transition& tr) {
+  const NavRows F = navRows(nav, w_ib_b, f_ib_b);
   tr.phi_nn = Eigen::Matrix<double, kNavDim, kNavDim>::Identity() + F.nn * dt;
   tr.phi_ns = F.ns * dt;
   const double decay = std::exp(-dt / noise.corr_time);
@@ -127,7 +133,6 @@ Transition discreteTransition(const NavState& nav, const Vec3& w_ib_b, const Vec
   const double gm = 1.0 - decay * decay;
   tr.q_ss << noise.gyro_bias_std.cwiseAbs2() * gm, noise.accel_bias_std.cwiseAbs2() * gm,
       noise.gyro_scale_std.cwiseAbs2() * gm, noise.accel_scale_std.cwiseAbs2() * gm;
-  return tr;
 }
 
 StateMatrix Transition::densePhi() const {

@@ -38,6 +38,9 @@ struct Transition {
 // Phi and Q over an interval of length dt.
 Transition discreteTransition(const NavState& nav, const Eigen::Vector3d& w_ib_b,
                               const Eigen::Vector3d& f_ib_b, double dt, const imu::ImuNoise& noise);
+// The same into `out` (no copy of the returned matrices: the filter's step).
+void discreteTransition(const NavState& nav, const Eigen::Vector3d& w_ib_b, const Eigen::Vector3d& f_ib_b,
+                        double dt, const imu::ImuNoise& noise, Transition& out);
 
 // P <- Phi P Phi^T + Q using the block structure; keeps P symmetric.
 void propagateCovariance(const Transition& transition, StateMatrix& P);
