@@ -59,15 +59,21 @@ RateJacobians rateJacobians(const NavState& nav, const LocalEarth& e) {
 // The navigation rows of F: F_nn (9x9) and F_ns (9x12).
 struct NavRows {
   Eigen::Matrix<double, kNavDim, kNavDim> nn;
-  Eigen::Matrix<double, kNavDim, kSensorDim> ns;
+  Eigen::Matrix<double, kNavDim, kSensorDim> ns;  // four non-zero 3x3 blocks (kNsBlocks)
+  Mat3 C;                                         // R_n_b
 };
 
+// The (row, column) of F.ns's non-zero blocks: velocity x (ba, sa), attitude x (bg, sg).
+constexpr int kNsBlocks[4][2] = {{kVel, kBa - kBg}, {kVel, kSa - kBg}, {kAtt, 0}, {kAtt, kSg - kBg}};
+
 NavRows navRows(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b) {
+  NavRows F;
   const double h = nav.p_llh.z();
   const LocalEarth e = localEarth(nav);
   const double rm = e.rm, rn = e.rn, t = e.t;
   const Vec3& v = nav.v_eb_n;
-  const Mat3 C = nav.q_n_b.toRotationMatrix();
+  F.C = nav.q_n_b.toRotationMatrix();
+  const Mat3& C = F.C;
   // The same rates as geodesy::earthRateNed / transportRateNed, from the shared trig.
   const Vec3 w_ie(geodesy::kEarthRate * e.c, 0.0, -geodesy::kEarthRate * e.s);
   const Vec3 w_en(v.y() / rn, -v.x() / rm, -v.y() * t / rn);
@@ -83,7 +89,6 @@ NavRows navRows(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b) {
   const double dg_dlat = g * sin_2lat * (kSomiglianaK / (1.0 + kSomiglianaK * sin_sq) + 0.5 * geodesy::kWgs84E2 / w_sq);
   const geodesy::Radii r{e.r_meridian, e.r_prime_vertical};
 
-  NavRows F;
   F.nn.setZero();
   F.ns.setZero();
   // Position (docs/ekf.md eq. E1): d/dt of the curvilinear NED error.
@@ -123,10 +128,11 @@ void discreteTransition(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_i
                         const imu::ImuNoise& noise, Transition& tr) {
   const NavRows F = navRows(nav, w_ib_b, f_ib_b);
   tr.phi_nn = Eigen::Matrix<double, kNavDim, kNavDim>::Identity() + F.nn * dt;
-  tr.phi_ns = F.ns * dt;
+  tr.phi_ns.setZero();  // F.ns dt: its zero blocks stay zero
+  for (const auto& b : kNsBlocks) tr.phi_ns.block<3, 3>(b[0], b[1]) = F.ns.block<3, 3>(b[0], b[1]) * dt;
   const double decay = std::exp(-dt / noise.corr_time);
   tr.lambda.setConstant(decay);
-  const Mat3 C = nav.q_n_b.toRotationMatrix();
+  const Mat3& C = F.C;
   tr.q_nn.setZero();
   tr.q_nn.block<3, 3>(kVel, kVel) = C * noise.vrw.cwiseAbs2().asDiagonal() * C.transpose() * dt;
   tr.q_nn.block<3, 3>(kAtt, kAtt) = C * noise.arw.cwiseAbs2().asDiagonal() * C.transpose() * dt;
