@@ -302,9 +302,12 @@ void Ekf::keepCovarianceHealthy() {
 }
 
 bool Ekf::finite() const {
-  return isFinite(nominal_) && dx_.allFinite() && P_.diagonal().allFinite() && dc_.allFinite() &&
-         P_cc_.diagonal().allFinite() && std::isfinite(cal_.delta) && cal_.p_b_a_b.allFinite() &&
-         cal_.R_v_b.allFinite();
+  // x * 0 is +-0 for every finite x and NaN for inf and NaN: one vectorized sum instead of
+  // allFinite's per-coefficient tests, the same answer.
+  const auto allFinite = [](const auto& x) { return (x.array() * 0.0).sum() == 0.0; };
+  return isFinite(nominal_) && allFinite(dx_) && allFinite(P_.diagonal()) && allFinite(dc_) &&
+         allFinite(P_cc_.diagonal()) && std::isfinite(cal_.delta) && allFinite(cal_.p_b_a_b) &&
+         allFinite(cal_.R_v_b);
 }
 
 FilterState Ekf::estimate() const {
