@@ -108,6 +108,20 @@ constexpr char kDigitPairs[] =
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
+template <typename Digits>
+constexpr Digits pow100(std::size_t n) {
+  Digits p = 1;
+  for (std::size_t i = 0; i < n; ++i) p *= 100;
+  return p;
+}
+
+// The last 2 * sizeof...(I) digits of `fraction` before `end`, each pair from the fraction itself
+// (fraction / 100^i % 100, constant divisors): no chain of divisions, the pairs computed side by side.
+template <typename Digits, std::size_t... I>
+void writeFractionPairs([[maybe_unused]] Digits fraction, [[maybe_unused]] char* end, std::index_sequence<I...>) {
+  (std::memcpy(end - 2 * (I + 1), kDigitPairs + 2 * (fraction / pow100<Digits>(I) % 100), 2), ...);
+}
+
 // Writes the sign, the whole part of |scaled| / 10^kDecimals and its kDecimals digits after the point
 // (zero-padded: "0.000123") to out; returns the end. out must have 48 bytes of room. The divisor is a
 // constant per instantiation (a multiply, not a division), the decimals are a fixed-width field.
@@ -139,16 +153,11 @@ char* writeScaled(long long scaled, char* out) {
   } else {
     // Below 10^9 the digits fit 32 bits (cheaper divisions by 100).
     using Digits = std::conditional_t<(kDecimals <= 9), unsigned, unsigned long long>;
-    Digits fraction = static_cast<Digits>(magnitude % kScale);
+    const Digits fraction = static_cast<Digits>(magnitude % kScale);
     *out = '.';
     char* const end = out + 1 + kDecimals;
-    char* p = end;
-    for (int i = 0; i < kDecimals / 2; ++i) {
-      p -= 2;
-      std::memcpy(p, kDigitPairs + 2 * (fraction % 100), 2);
-      fraction /= 100;
-    }
-    if constexpr (kDecimals % 2 == 1) *--p = static_cast<char>('0' + fraction);
+    writeFractionPairs(fraction, end, std::make_index_sequence<kDecimals / 2>{});
+    if constexpr (kDecimals % 2 == 1) *(out + 1) = static_cast<char>('0' + fraction / pow100<Digits>(kDecimals / 2));
     return end;
   }
 }
