@@ -7,10 +7,11 @@
 // Row i of W is sum_k U(i, k) P.col(k) (P is symmetric: its columns are its rows), column j of
 // W U^T is sum_k U(j, k) W.col(k), both over U's nonzeros only: 87 of 189 for every
 // discreteTransition (docs/ekf.md eqs. E1-E4: the east position error enters no other row, dr_D' is
-// dv_D, the attitude rows see one velocity each, Phi_ns has four 3x3 blocks). Each sum is one Eigen
-// expression (a fold over the compile-time columns), so it runs in registers over whole columns.
-// Any other Phi takes the same sums over its nonzeros found at run time. Skipping exact zeros changes
-// no sum; the terms are added in ascending k either way.
+// dv_D, the attitude rows see one velocity each, Phi_ns has four 3x3 blocks). Each sum is one loop over
+// the column's rows with a fold over the compile-time columns, so it runs in registers on whole SIMD
+// packets. Any other Phi takes the same sums over its nonzeros found at run time. Skipping exact zeros
+// changes no sum (for finite P); the terms are added in ascending k either way. P must be symmetric
+// (the filter keeps it so).
 #include <Eigen/Core>
 #include <utility>
 
