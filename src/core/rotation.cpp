@@ -41,6 +41,7 @@ Eigen::Quaterniond quatFromEuler(const Eigen::Vector3d& rpy) {
 }
 
 double wrapPi(double angle) {
+  if (angle > -units::kPi && angle <= units::kPi) return angle;  // what the remainder below gives
   double a = std::remainder(angle, 2.0 * units::kPi);  // in [-pi, pi]
   if (a <= -units::kPi) a += 2.0 * units::kPi;
   return a;
@@ -87,8 +88,9 @@ Eigen::Matrix3d rightJacobianInvSO3(const Eigen::Vector3d& v) {
 
 namespace tandem {
 
-Eigen::Matrix3d eulerJacobianLeft(const Eigen::Quaterniond& q_n_b) {
-  const Eigen::Vector3d rpy = eulerFromQuat(q_n_b);
+Eigen::Matrix3d eulerJacobianLeft(const Eigen::Quaterniond& q_n_b) { return eulerJacobianLeft(q_n_b, eulerFromQuat(q_n_b)); }
+
+Eigen::Matrix3d eulerJacobianLeft(const Eigen::Quaterniond& q_n_b, const Eigen::Vector3d& rpy) {
   const double sr = std::sin(rpy.x()), cr = std::cos(rpy.x());
   const double sp = std::sin(rpy.y()), cp = std::cos(rpy.y());
   Eigen::Matrix3d W;

@@ -57,7 +57,7 @@ void Ekf::propagate(const imu::ImuSample& raw) {
   recent_.add(sample);
   if (options_.zupt) detector_.add(sample);
   const Eigen::Vector3d f_ib_b = sample.dv_b / sample.dt;
-  transition_ = discreteTransition(nominal_.nav, w_ib_b_, f_ib_b, sample.dt, options_.noise);
+  discreteTransition(nominal_.nav, w_ib_b_, f_ib_b, sample.dt, options_.noise, transition_);
   mech_.update(sample);
   nominal_.nav = mech_.state();
   propagateCovariance(transition_, P_);
@@ -272,9 +272,12 @@ void Ekf::keepCovarianceHealthy() {
 }
 
 bool Ekf::finite() const {
-  return isFinite(nominal_) && dx_.allFinite() && P_.diagonal().allFinite() && dc_.allFinite() &&
-         P_cc_.diagonal().allFinite() && std::isfinite(cal_.delta) && cal_.p_b_a_b.allFinite() &&
-         cal_.R_v_b.allFinite();
+  // x * 0 is +-0 for every finite x and NaN for inf and NaN: one vectorized sum instead of
+  // allFinite's per-coefficient tests, the same answer.
+  const auto allFinite = [](const auto& x) { return (x.array() * 0.0).sum() == 0.0; };
+  return isFinite(nominal_) && allFinite(dx_) && allFinite(P_.diagonal()) && allFinite(dc_) &&
+         allFinite(P_cc_.diagonal()) && std::isfinite(cal_.delta) && allFinite(cal_.p_b_a_b) &&
+         allFinite(cal_.R_v_b);
 }
 
 FullState Ekf::estimate() const {

@@ -1,7 +1,6 @@
 #include "tandem/ekf/process_model.h"
 
 #include <cmath>
-#include <type_traits>
 
 #include "tandem/core/rotation.h"
 #include "tandem/geodesy/earth.h"
@@ -61,15 +60,21 @@ RateJacobians rateJacobians(const NavState& nav, const LocalEarth& e) {
 // The navigation rows of F: F_nn (9x9) and F_ns (9x12).
 struct NavRows {
   Eigen::Matrix<double, kNavDim, kNavDim> nn;
-  Eigen::Matrix<double, kNavDim, kSensorDim> ns;
+  Eigen::Matrix<double, kNavDim, kSensorDim> ns;  // four non-zero 3x3 blocks (kNsBlocks)
+  Mat3 C;                                         // R_n_b
 };
 
+// The (row, column) of F.ns's non-zero blocks: velocity x (ba, sa), attitude x (bg, sg).
+constexpr int kNsBlocks[4][2] = {{kVel, kBa - kBg}, {kVel, kSa - kBg}, {kAtt, 0}, {kAtt, kSg - kBg}};
+
 NavRows navRows(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b) {
+  NavRows F;
   const double h = nav.p_llh.z();
   const LocalEarth e = localEarth(nav);
   const double rm = e.rm, rn = e.rn, t = e.t;
   const Vec3& v = nav.v_eb_n;
-  const Mat3 C = nav.q_n_b.toRotationMatrix();
+  F.C = nav.q_n_b.toRotationMatrix();
+  const Mat3& C = F.C;
   // The same rates as geodesy::earthRateNed / transportRateNed, from the shared trig.
   const Vec3 w_ie(geodesy::kEarthRate * e.c, 0.0, -geodesy::kEarthRate * e.s);
   const Vec3 w_en(v.y() / rn, -v.x() / rm, -v.y() * t / rn);
@@ -83,7 +88,6 @@ NavRows navRows(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b) {
   const double dg_dlat = somigliana.dg_dlat;
   const geodesy::Radii r{e.r_meridian, e.r_prime_vertical};
 
-  NavRows F;
   F.nn.setZero();
   F.ns.setZero();
   // Position (docs/ekf.md eq. E1): d/dt of the curvilinear NED error.
@@ -114,20 +118,26 @@ NavRows navRows(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b) {
 
 Transition discreteTransition(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b, double dt,
                               const imu::ImuNoise& noise) {
-  const NavRows F = navRows(nav, w_ib_b, f_ib_b);
   Transition tr;
+  discreteTransition(nav, w_ib_b, f_ib_b, dt, noise, tr);
+  return tr;
+}
+
+void discreteTransition(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b, double dt,
+                        const imu::ImuNoise& noise, Transition& tr) {
+  const NavRows F = navRows(nav, w_ib_b, f_ib_b);
   tr.phi_nn = Eigen::Matrix<double, kNavDim, kNavDim>::Identity() + F.nn * dt;
-  tr.phi_ns = F.ns * dt;
+  tr.phi_ns.setZero();  // F.ns dt: its zero blocks stay zero
+  for (const auto& b : kNsBlocks) tr.phi_ns.block<3, 3>(b[0], b[1]) = F.ns.block<3, 3>(b[0], b[1]) * dt;
   const double decay = std::exp(-dt / noise.corr_time);
   tr.lambda.setConstant(decay);
-  const Mat3 C = nav.q_n_b.toRotationMatrix();
+  const Mat3& C = F.C;
   tr.q_nn.setZero();
   tr.q_nn.block<3, 3>(kVel, kVel) = C * noise.vrw.cwiseAbs2().asDiagonal() * C.transpose() * dt;
   tr.q_nn.block<3, 3>(kAtt, kAtt) = C * noise.arw.cwiseAbs2().asDiagonal() * C.transpose() * dt;
   const double gm = 1.0 - decay * decay;
   tr.q_ss << noise.gyro_bias_std.cwiseAbs2() * gm, noise.accel_bias_std.cwiseAbs2() * gm,
       noise.gyro_scale_std.cwiseAbs2() * gm, noise.accel_scale_std.cwiseAbs2() * gm;
-  return tr;
 }
 
 StateMatrix Transition::densePhi() const {
@@ -143,41 +153,6 @@ StateMatrix Transition::denseQ() const {
   q.topLeftCorner<kNavDim, kNavDim>() = q_nn;
   q.bottomRightCorner<kSensorDim, kSensorDim>() = q_ss.asDiagonal();
   return q;
-}
-
-void propagateCovariance(const Transition& tr, StateMatrix& P) {
-  // P = [A B; B^T D]; Phi = [Pn Ps; 0 L]:
-  //   A' = (Pn A + Ps B^T) Pn^T + (Pn B + Ps D) Ps^T,  B' = (Pn B + Ps D) L,  D' = L D L.
-  // Ps has four non-zero 3x3 blocks: velocity rows x (ba, sa), attitude rows x (bg, sg).
-  // lazyProduct: coefficient-based products, far cheaper than Eigen's GEMM path at these sizes.
-  using Mat9 = Eigen::Matrix<double, kNavDim, kNavDim>;
-  using Mat9x12 = Eigen::Matrix<double, kNavDim, kSensorDim>;
-  const Mat9 A = P.topLeftCorner<kNavDim, kNavDim>();
-  const Mat9x12 B = P.topRightCorner<kNavDim, kSensorDim>();
-  const Eigen::Matrix<double, kSensorDim, kSensorDim> D = P.bottomRightCorner<kSensorDim, kSensorDim>();
-  const auto ps = [&](int row, int col) { return tr.phi_ns.block<3, 3>(row, col); };
-  // X -> Ps X for a 12-row X, using the sparsity.
-  const auto psTimes = [&](const auto& X) {
-    Eigen::Matrix<double, kNavDim, std::decay_t<decltype(X)>::ColsAtCompileTime> out;
-    out.template topRows<3>().setZero();
-    out.template middleRows<3>(kVel) = ps(kVel, kBa - kBg).lazyProduct(X.template middleRows<3>(kBa - kBg)) +
-                                       ps(kVel, kSa - kBg).lazyProduct(X.template middleRows<3>(kSa - kBg));
-    out.template middleRows<3>(kAtt) = ps(kAtt, 0).lazyProduct(X.template middleRows<3>(0)) +
-                                       ps(kAtt, kSg - kBg).lazyProduct(X.template middleRows<3>(kSg - kBg));
-    return out;
-  };
-  const Mat9 T1 = tr.phi_nn.lazyProduct(A) + psTimes(Eigen::Matrix<double, kSensorDim, kNavDim>(B.transpose()));
-  const Mat9x12 T2 = tr.phi_nn.lazyProduct(B) + psTimes(D);
-  Mat9 A_new = T1.lazyProduct(tr.phi_nn.transpose()) +
-               psTimes(Eigen::Matrix<double, kSensorDim, kNavDim>(T2.transpose())).transpose() + tr.q_nn;
-  A_new = 0.5 * (A_new + A_new.transpose()).eval();
-  const Mat9x12 B_new = T2 * tr.lambda.asDiagonal();
-  Eigen::Matrix<double, kSensorDim, kSensorDim> D_new = tr.lambda.asDiagonal() * D * tr.lambda.asDiagonal();
-  D_new.diagonal() += tr.q_ss;
-  P.topLeftCorner<kNavDim, kNavDim>() = A_new;
-  P.topRightCorner<kNavDim, kSensorDim>() = B_new;
-  P.bottomLeftCorner<kSensorDim, kNavDim>() = B_new.transpose();
-  P.bottomRightCorner<kSensorDim, kSensorDim>() = D_new;
 }
 
 namespace {
