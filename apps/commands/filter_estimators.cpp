@@ -56,8 +56,10 @@ Result<FilterSetup> initialFilterState(const config::RunConfig& config, const Ru
     a.gsf_models = ekf_config.gsf_models;
     a.gsf_yaw_std = ekf_config.gsf_yaw_std;
     a.gyro_bias_std = imu::initialSensorStd(config.imu.noise).head<3>().maxCoeff();
-    a.nhc = ekf_config.nhc;
+    a.nhc = ekf_config.nhc && ekf_config.gsf_nhc;
     a.nhc_lateral_std = ekf_config.nhc_std.x();
+    // With the mounting estimated, the NHC's frame is known only to its prior.
+    if (config.calibrate.mounting) a.nhc_misalignment = std::hypot(a.nhc_misalignment, config.calibrate.mounting_std);
     a.nhc_R_v_b = quatFromEuler(ekf_config.nhc_mounting_rpy).toRotationMatrix();
     a.p_b_a_b = config.gnss ? config.gnss->p_b_a_b : Eigen::Vector3d::Zero();
     // gnss.use_velocity: false — the receiver's velocities are not used by the alignment either.

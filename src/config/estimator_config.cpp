@@ -23,6 +23,7 @@ const std::vector<SectionKey<E>>& ekfKeys() {
       flagKey<E>("gyrocompass", &E::gyrocompass),
       wholeKey<E>("gsf_models", &E::gsf_models, 2.0, 360.0),  // yaw hypotheses
       numberKey<E>("gsf_yaw_std_deg", &E::gsf_yaw_std, Sign::kPositive, deg),
+      flagKey<E>("gsf_nhc", &E::gsf_nhc),
       flagKey<E>("nhc", &E::nhc),
       vectorKey<E>("nhc_std_m_s", &E::nhc_std, Sign::kPositive, true),
       numberKey<E>("nhc_rate_hz", &E::nhc_rate_hz, Sign::kPositive),

@@ -12,6 +12,9 @@ namespace tandem::ins {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// updateNonHolonomic: the speed above which reversing is unlikely [m/s], and its log-likelihood per update.
+constexpr double kMinForwardSpeed = 5.0;
+constexpr double kReversingLogPenalty = -0.5;
 
 double yawOf(const Eigen::Quaterniond& q) { return eulerFromQuat(q).z(); }
 
@@ -140,7 +143,15 @@ void YawGsf::updateNonHolonomic(double lateral_std, const Eigen::Matrix3d& R_v_b
     m.yaw_bias += dx[3];
     const Eigen::Matrix4d IKH = Eigen::Matrix4d::Identity() - K * H.transpose();
     m.P = IKH * m.P * IKH.transpose() + R * K * K.transpose();  // Joseph form
-    if (elapsed_ >= options_.settle_s) m.log_weight += -0.5 * y * y / S - 0.5 * std::log(S);
+    if (elapsed_ >= options_.settle_s) {
+      m.log_weight += -0.5 * y * y / S - 0.5 * std::log(S);
+      // A land vehicle drives forward: above min_forward_speed a hypothesis that has it reversing
+      // (vehicle-frame forward velocity < 0) is unlikely. The lateral constraint alone cannot tell
+      // a heading from its opposite, and the accelerations that can are small on a highway (and
+      // look alike to the two under an accelerometer bias).
+      const double forward = R_v_b.row(0).dot(m.q_n_b.conjugate() * Eigen::Vector3d(m.v_ne.x(), m.v_ne.y(), 0.0));
+      if (forward < 0.0 && m.v_ne.norm() > kMinForwardSpeed) m.log_weight += kReversingLogPenalty;
+    }
     max_log = std::max(max_log, m.log_weight);
   }
   normalizeWeights(max_log);

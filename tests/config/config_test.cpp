@@ -384,6 +384,7 @@ TEST(WriteRunConfig, EverySectionKeyRoundTrips) {
   e.gyrocompass = true;
   e.gsf_models = 12;
   e.gsf_yaw_std = 0.05;
+  e.gsf_nhc = true;
   e.nhc = true;
   e.nhc_std = Eigen::Vector2d(0.2, 0.3);
   e.nhc_rate_hz = 5.0;
@@ -437,6 +438,7 @@ TEST(WriteRunConfig, EverySectionKeyRoundTrips) {
   EXPECT_EQ(be.gyrocompass, e.gyrocompass);
   EXPECT_EQ(be.gsf_models, e.gsf_models);
   EXPECT_NEAR(be.gsf_yaw_std, e.gsf_yaw_std, 1e-15);
+  EXPECT_EQ(be.gsf_nhc, e.gsf_nhc);
   EXPECT_EQ(be.nhc, e.nhc);
   EXPECT_EQ(be.nhc_std, e.nhc_std);
   EXPECT_EQ(be.nhc_rate_hz, e.nhc_rate_hz);

@@ -116,6 +116,51 @@ TEST(YawGsf, MemsAndConsumerAnyHeadingStaticOrMovingStart) {
   EXPECT_GE(inside, total - 1);
 }
 
+// A car on a highway (comma_highway's case): a start in motion at 25 m/s, accelerations of 0.1-0.2 m/s^2
+// only, a consumer gyro. The velocity alone leaves the heading unobserved; with the NHC in every
+// hypothesis (AlignmentOptions::nhc, ekf.gsf_nhc) it converges for any heading, the error inside 3 sigma.
+sim::Scenario highway(double yaw_deg, std::uint64_t seed) {
+  sim::Scenario s = drive(yaw_deg, seed, imu::ImuGrade::kConsumer, 0.0);
+  s.initial_speed = 25.0;
+  s.segments = {sim::cruise(10), sim::accelerateTo(27.0, 15), sim::cruise(20), sim::accelerateTo(25.0, 20),
+                sim::cruise(20)};
+  s.gnss.rate_hz = 10.0;
+  return s;
+}
+
+TEST(YawGsf, NonHolonomicConstraintGivesTheHeadingAtConstantSpeed) {
+  int converged_without = 0, inside = 0;
+  double latest_s = 0.0;
+  for (int i = 0; i < 12; ++i) {
+    const double yaw = -180.0 + 15.0 + 30.0 * i;
+    const sim::Scenario scenario = highway(yaw, 300 + i);
+    auto sim = sim::simulate(scenario);
+    ASSERT_TRUE(sim.ok()) << sim.error().message;
+    const sim::SimOutput& o = sim.value();
+    AlignmentOptions opt;
+    opt.p_b_a_b = scenario.gnss.p_b_a_b;
+    opt.gyro_bias_std = imu::initialSensorStd(imu::noisePreset(imu::ImuGrade::kConsumer)).head<3>().maxCoeff();
+    auto plain = align(o.imu_measured, o.gnss, opt);
+    ASSERT_TRUE(plain.ok()) << plain.error().message;
+    converged_without += plain.value().heading_converged ? 1 : 0;
+    opt.nhc = true;
+    auto a = align(o.imu_measured, o.gnss, opt);
+    ASSERT_TRUE(a.ok()) << a.error().message;
+    EXPECT_TRUE(a.value().heading_converged) << yaw;
+    const NavState& truth = truthAt(o, a.value().state.t);
+    const double error = radToDeg(wrapPi(eulerFromQuat(a.value().state.q_n_b).z() - eulerFromQuat(truth.q_n_b).z()));
+    const double std_deg = radToDeg(*a.value().yaw_std);
+    inside += std::abs(error) < 3.0 * std_deg ? 1 : 0;
+    latest_s = std::max(latest_s, a.value().state.t.seconds() - scenario.start.seconds());
+    std::printf("highway yaw %7.1f: without NHC %s; with: error %6.2f deg, std %5.2f, at %5.1f s\n", yaw,
+                plain.value().heading_converged ? "converged" : "not observed", error, std_deg,
+                a.value().state.t.seconds() - scenario.start.seconds());
+  }
+  EXPECT_GE(inside, 11);      // 3 sigma: one miss in 12 allowed
+  EXPECT_LT(latest_s, 30.0);  // within the first 30 s of an 85 s drive
+  std::printf("without the NHC %d of 12 converged\n", converged_without);
+}
+
 TEST(YawGsf, StaticLogRunsWithAWideHeadingStdInsteadOfFailing) {
   sim::Scenario s = drive(40.0, 5, imu::ImuGrade::kAutomotive, 60.0);
   s.segments = {sim::staticFor(60.0)};

@@ -13,6 +13,7 @@
 //     gyrocompass: false          # initial.align: static — heading by gyrocompassing
 //     gsf_models: 8               # initial.align: motion — yaw hypotheses of the Gaussian-sum estimator
 //     gsf_yaw_std_deg: 5          #   its heading std at which the estimators start
+//     gsf_nhc: false              #   it also applies the NHC (a car: the heading at constant speed; needs nhc)
 //     nhc: false                  # non-holonomic constraint (no lateral/vertical body velocity)
 //     nhc_std_m_s: 0.1            # its 1-sigma: one for both, or [lateral, vertical]
 //     nhc_rate_hz: 10             # how often it is applied
@@ -48,6 +49,7 @@ struct EkfConfig {
   bool gyrocompass = false;
   int gsf_models = 8;
   double gsf_yaw_std = 5.0 * 0.017453292519943295;  // [rad]
+  bool gsf_nhc = false;  // the heading estimator also applies the NHC (needs nhc)
   bool nhc = false;
   Eigen::Vector2d nhc_std = Eigen::Vector2d::Constant(0.1);  // lateral, vertical [m/s]
   Eigen::Vector3d nhc_p_b_c_b = Eigen::Vector3d::Zero();      // constraint point from the IMU, body [m]

@@ -61,7 +61,9 @@ class YawGsf {
   // (the IMU's known mounting), lateral_std [m/s]. Per model, z = 0 - e_y^T R_v_b C_b_n v,
   // H = [e_y^T R_v_b C_b_n (N, E columns), -e_y^T R_v_b C_b_n (e_z x v), 0] (yaw on the left, as the
   // models' own update). It tells the heading from the velocity alone (a straight road at constant
-  // speed), up to forward/backward, which the accelerations then decide.
+  // speed), up to forward/backward: above 5 m/s a hypothesis with the vehicle reversing loses
+  // e^-0.5 of its weight per update (land vehicles drive forward; the small accelerations of a
+  // highway, under an accelerometer bias, decide it too slowly and sometimes wrongly).
   void updateNonHolonomic(double lateral_std, const Eigen::Matrix3d& R_v_b);
 
   double yaw() const;          // composite [rad], (-pi, pi]
