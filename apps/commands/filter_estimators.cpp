@@ -32,7 +32,46 @@ imu::SensorErrors initialSensors(const config::InitialConfig& ini) {
   return s;
 }
 
-Result<FilterSetup> initialFilterState(const config::RunConfig& config, const RunInputs& inputs) {
+// The filter's options from the run config (it has a gnss section): the measurement model every
+// estimator shares and the filter's own keys.
+ekf::EkfOptions filterOptions(const config::RunConfig& config) {
+  ekf::EkfOptions options;
+  const config::EkfConfig& c = config.ekf;
+  options.mode = c.mode == "feedforward" ? ekf::EkfOptions::Mode::kFeedforward : ekf::EkfOptions::Mode::kFeedback;
+  options.noise = config.imu.noise;
+  options.p_b_a_b = config.gnss->p_b_a_b;
+  options.use_velocity = config.gnss->use_velocity;
+  options.gate_probability = c.gate_probability;
+  options.gate_reopen_after = c.gate_reopen_after;
+  options.float_std_factor = c.float_std_factor;
+  options.single_std_factor = c.single_std_factor;
+  options.lever_rate_window_s = c.lever_rate_window;
+  options.nhc = c.nhc;
+  options.nhc_std = c.nhc_std;
+  options.nhc_p_b_c_b = c.nhc_p_b_c_b;
+  options.nhc_R_v_b = quatFromEuler(c.nhc_mounting_rpy).toRotationMatrix();
+  options.nhc_rate_hz = c.nhc_rate_hz;
+  options.zupt = c.zupt;
+  options.zupt_rate_hz = c.zupt_rate_hz;
+  options.zupt_std = c.zupt_std;
+  options.zaru_std = c.zaru_std;
+  options.static_detector.window = c.static_window;
+  options.static_detector.gyro_std = c.static_gyro_std;
+  options.static_detector.accel_std = c.static_accel_std;
+  options.static_detector.max_rate = c.static_max_rate;
+  const config::CalibrateConfig& cal = config.calibrate;
+  options.calibrate.time_offset = cal.time_offset;
+  options.calibrate.lever_arm = cal.lever_arm;
+  options.calibrate.time_offset_std = cal.time_offset_std;
+  options.calibrate.lever_arm_std = cal.lever_arm_std;
+  options.calibrate.mounting = cal.mounting && options.nhc;  // seen through the NHC only
+  options.calibrate.mounting_std = cal.mounting_std;
+  return options;
+}
+
+// The start (state and P0) for the filter with `options`: the config's state, or the alignment.
+Result<FilterSetup> initialFilterState(const config::RunConfig& config, const RunInputs& inputs,
+                                       const ekf::EkfOptions& options) {
   const config::InitialConfig& ini = config.initial;
   const config::EkfConfig& ekf_config = config.ekf;
   FilterSetup start;
@@ -55,15 +94,15 @@ Result<FilterSetup> initialFilterState(const config::RunConfig& config, const Ru
     a.gyrocompass = ekf_config.gyrocompass;
     a.gsf_models = ekf_config.gsf_models;
     a.gsf_yaw_std = ekf_config.gsf_yaw_std;
-    a.gyro_bias_std = imu::initialSensorStd(config.imu.noise).head<3>().maxCoeff();
-    a.nhc = ekf_config.nhc && ekf_config.gsf_nhc;
-    a.nhc_lateral_std = ekf_config.nhc_std.x();
+    a.gyro_bias_std = imu::initialSensorStd(options.noise).head<3>().maxCoeff();
+    a.nhc = options.nhc && ekf_config.gsf_nhc;
+    a.nhc_lateral_std = options.nhc_std.x();
     // With the mounting estimated, the NHC's frame is known only to its prior.
-    if (config.calibrate.mounting) a.nhc_misalignment = std::hypot(a.nhc_misalignment, config.calibrate.mounting_std);
-    a.nhc_R_v_b = quatFromEuler(ekf_config.nhc_mounting_rpy).toRotationMatrix();
-    a.p_b_a_b = config.gnss ? config.gnss->p_b_a_b : Eigen::Vector3d::Zero();
+    if (options.calibrate.mounting) a.nhc_misalignment = std::hypot(a.nhc_misalignment, options.calibrate.mounting_std);
+    a.nhc_R_v_b = options.nhc_R_v_b;
+    a.p_b_a_b = options.p_b_a_b;
     // gnss.use_velocity: false — the receiver's velocities are not used by the alignment either.
-    a.use_gnss_velocity = !config.gnss || config.gnss->use_velocity;
+    a.use_gnss_velocity = options.use_velocity;
     // initial.time_s given: align on the data from there on (a start anywhere in the log).
     if (ini.time_s) a.start = Timestamp::fromSeconds(*ini.time_s);
     auto aligned = ins::align(inputs.imu, inputs.gnss, a);
@@ -78,7 +117,7 @@ Result<FilterSetup> initialFilterState(const config::RunConfig& config, const Ru
     // The estimated heading's own std replaces the configured yaw std.
     if (aligned.value().yaw_std) rpy_std.z() = *aligned.value().yaw_std;
   }
-  start.P = ekf::initialCovariance(ini.pos_std_n, ini.vel_std_n, rpy_std, config.imu.noise);
+  start.P = ekf::initialCovariance(ini.pos_std_n, ini.vel_std_n, rpy_std, options.noise);
   return start;
 }
 
@@ -203,41 +242,12 @@ Result<FilterSetup> insSetup(const config::RunConfig& config, const RunInputs& i
 
 Result<FilterSetup> filterSetup(const config::RunConfig& config, const RunInputs& inputs) {
   if (!config.gnss) return fileError(config.source_path, 0, "ekf/rts need a gnss section");
-  auto start = initialFilterState(config, inputs);
+  const ekf::EkfOptions options = filterOptions(config);
+  auto start = initialFilterState(config, inputs, options);
   if (!start) return start.error();
   FilterSetup setup = std::move(start).value();
-  ekf::EkfOptions& options = setup.options;
-  const config::EkfConfig& c = config.ekf;
-  options.mode = c.mode == "feedforward" ? ekf::EkfOptions::Mode::kFeedforward : ekf::EkfOptions::Mode::kFeedback;
-  options.noise = config.imu.noise;
-  options.p_b_a_b = config.gnss->p_b_a_b;
-  options.use_velocity = config.gnss->use_velocity;
-  options.gate_probability = c.gate_probability;
-  options.gate_reopen_after = c.gate_reopen_after;
-  options.float_std_factor = c.float_std_factor;
-  options.single_std_factor = c.single_std_factor;
-  options.lever_rate_window_s = c.lever_rate_window;
-  options.nhc = c.nhc;
-  options.nhc_std = c.nhc_std;
-  options.nhc_p_b_c_b = c.nhc_p_b_c_b;
-  options.nhc_R_v_b = quatFromEuler(c.nhc_mounting_rpy).toRotationMatrix();
-  options.nhc_rate_hz = c.nhc_rate_hz;
-  options.zupt = c.zupt;
-  options.zupt_rate_hz = c.zupt_rate_hz;
-  options.zupt_std = c.zupt_std;
-  options.zaru_std = c.zaru_std;
-  options.static_detector.window = c.static_window;
-  options.static_detector.gyro_std = c.static_gyro_std;
-  options.static_detector.accel_std = c.static_accel_std;
-  options.static_detector.max_rate = c.static_max_rate;
+  setup.options = options;
   setup.time_offset0 = config.imu.time_offset_s;
-  const config::CalibrateConfig& cal = config.calibrate;
-  options.calibrate.time_offset = cal.time_offset;
-  options.calibrate.lever_arm = cal.lever_arm;
-  options.calibrate.time_offset_std = cal.time_offset_std;
-  options.calibrate.lever_arm_std = cal.lever_arm_std;
-  options.calibrate.mounting = cal.mounting && options.nhc;  // seen through the NHC only
-  options.calibrate.mounting_std = cal.mounting_std;
   return setup;
 }
 

@@ -171,7 +171,9 @@ Result<AlignmentResult> align(const imu::ImuLog& log, const std::vector<GnssEpoc
   if (!options.use_gnss_velocity) {
     for (GnssEpoch& e : epochs) e.has_velocity = false;
   }
-  return alignFromLogStart(imu0 == log.begin() ? log : imu::ImuLog(imu0, log.end()), epochs, options);
+  // The IMU log is copied only when the start cuts it (a conditional expression would copy it always).
+  if (imu0 == log.begin()) return alignFromLogStart(log, epochs, options);
+  return alignFromLogStart(imu::ImuLog(imu0, log.end()), epochs, options);
 }
 
 }  // namespace tandem::ins

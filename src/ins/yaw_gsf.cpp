@@ -20,6 +20,13 @@ double yawOf(const Eigen::Quaterniond& q) { return eulerFromQuat(q).z(); }
 
 }  // namespace
 
+// A model's state correction dx = [dv_N, dv_E, dyaw (on the left), db].
+void YawGsf::applyCorrection(Model& m, const Eigen::Vector4d& dx) {
+  m.v_ne += dx.head<2>();
+  m.q_n_b = (quatExp(Eigen::Vector3d(0.0, 0.0, dx[2])) * m.q_n_b).normalized();
+  m.yaw_bias += dx[3];
+}
+
 YawGsf::YawGsf(const YawGsfOptions& options, const Eigen::Quaterniond& q_level, const Eigen::Vector2d& v_ne0)
     : options_(options), g_n_(geodesy::normalGravityNed(options.lat, 0.0)), q_start_(q_level), q_carried_(q_level) {
   const int n = std::max(options_.models, 2);
@@ -97,9 +104,7 @@ void YawGsf::update(const Eigen::Vector2d& v_ne, double vel_std) {
     const Eigen::Matrix2d S_inv = S.inverse();
     const Eigen::Matrix<double, 4, 2> K = m.P.leftCols<2>() * S_inv;
     const Eigen::Vector4d dx = K * y;
-    m.v_ne += dx.head<2>();
-    m.q_n_b = (quatExp(Eigen::Vector3d(0.0, 0.0, dx[2])) * m.q_n_b).normalized();
-    m.yaw_bias += dx[3];
+    applyCorrection(m, dx);
     Eigen::Matrix4d IKH = Eigen::Matrix4d::Identity();
     IKH.leftCols<2>() -= K;
     m.P = IKH * m.P * IKH.transpose() + K * R * K.transpose();  // Joseph form
@@ -138,14 +143,12 @@ void YawGsf::updateNonHolonomic(double lateral_std, const Eigen::Matrix3d& R_v_b
     const double S = H.dot(m.P * H) + R;
     const Eigen::Vector4d K = m.P * H / S;
     const Eigen::Vector4d dx = K * y;
-    m.v_ne += dx.head<2>();
-    m.q_n_b = (quatExp(Eigen::Vector3d(0.0, 0.0, dx[2])) * m.q_n_b).normalized();
-    m.yaw_bias += dx[3];
+    applyCorrection(m, dx);
     const Eigen::Matrix4d IKH = Eigen::Matrix4d::Identity() - K * H.transpose();
     m.P = IKH * m.P * IKH.transpose() + R * K * K.transpose();  // Joseph form
     if (elapsed_ >= options_.settle_s) {
       m.log_weight += -0.5 * y * y / S - 0.5 * std::log(S);
-      // A land vehicle drives forward: above min_forward_speed a hypothesis that has it reversing
+      // A land vehicle drives forward: above kMinForwardSpeed a hypothesis that has it reversing
       // (vehicle-frame forward velocity < 0) is unlikely. The lateral constraint alone cannot tell
       // a heading from its opposite, and the accelerations that can are small on a highway (and
       // look alike to the two under an accelerometer bias).

@@ -90,6 +90,7 @@ class YawGsf {
   };
   // Subtracts max_log from every log weight, floors them and normalizes the weights.
   void normalizeWeights(double max_log);
+  static void applyCorrection(Model& m, const Eigen::Vector4d& dx);
 
   YawGsfOptions options_;
   std::vector<Model> models_;
