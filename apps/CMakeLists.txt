@@ -3,7 +3,7 @@
 add_library(tandem_apps_lib STATIC
   commands/inputs.cpp commands/output_paths.cpp commands/run_command.cpp
   commands/sim_command.cpp commands/sim_calibration_command.cpp commands/eval_command.cpp
-  commands/estimate_columns.cpp commands/filter_estimators.cpp
+  commands/estimate_columns.cpp commands/estimate_stream.cpp commands/filter_estimators.cpp
   commands/compare_estimators.cpp commands/compare_command.cpp commands/compare_outputs.cpp
   commands/compare_progress.cpp commands/outage_study_command.cpp commands/outage_study_outputs.cpp
   commands/outage_shard_files.cpp commands/outage_merge.cpp

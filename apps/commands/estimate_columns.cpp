@@ -21,12 +21,12 @@ const std::vector<std::string>& estimateColumnNames() {
 namespace {
 
 // The columns (`out` resized) with rpy = eulerFromQuat(state.nav.q_n_b).
-void estimateColumns(const ins::FullState& state, const Eigen::Matrix<double, ekf::kNavDim, ekf::kNavDim>& P,
-                     const Eigen::Vector3d& rpy, std::vector<double>& out) {
+void estimateColumns(const ins::FullState& state, const EstimateSpread& P, const Eigen::Vector3d& rpy,
+                     std::vector<double>& out) {
   out.resize(estimateColumnNames().size());
-  for (int i = 0; i < 6; ++i) out[i] = std::sqrt(P(i, i));
+  for (int i = 0; i < 6; ++i) out[i] = std::sqrt(P.pos_vel_var[i]);
   const Eigen::Matrix3d J = eulerJacobianLeft(state.nav.q_n_b, rpy);
-  const Eigen::Matrix3d P_euler = J * P.block<3, 3>(ekf::kAtt, ekf::kAtt) * J.transpose();
+  const Eigen::Matrix3d P_euler = J * P.P_att * J.transpose();
   for (int i = 0; i < 3; ++i) out[6 + i] = std::sqrt(P_euler(i, i)) * units::kRadToDeg;
   const ekf::SensorErrors& s = state.sensors;
   for (int i = 0; i < 3; ++i) {
@@ -41,8 +41,13 @@ void estimateColumns(const ins::FullState& state, const Eigen::Matrix<double, ek
 
 void writeEstimate(io::TrajectoryWriter& writer, const ins::FullState& state,
                    const Eigen::Matrix<double, ekf::kNavDim, ekf::kNavDim>& P_nav, std::vector<double>& extra) {
+  writeEstimate(writer, state, EstimateSpread::of(P_nav), extra);
+}
+
+void writeEstimate(io::TrajectoryWriter& writer, const ins::FullState& state, const EstimateSpread& spread,
+                   std::vector<double>& extra) {
   const Eigen::Vector3d rpy = eulerFromQuat(state.nav.q_n_b);
-  estimateColumns(state, P_nav, rpy, extra);
+  estimateColumns(state, spread, rpy, extra);
   writer.write(state.nav, rpy, extra);
 }
 

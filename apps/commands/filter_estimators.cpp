@@ -7,6 +7,7 @@
 
 #include "commands/calibration_outputs.h"
 #include "commands/estimate_columns.h"
+#include "commands/estimate_stream.h"
 #include "tandem/core/rotation.h"
 #include "tandem/core/units.h"
 #include "tandem/ekf/filter_run.h"
@@ -169,11 +170,10 @@ class MemoryObserver : public ekf::FilterObserver {
 // epoch's innovation test to the diagnostics table.
 class CsvObserver : public ekf::FilterObserver {
  public:
-  CsvObserver(io::TrajectoryWriter* writer, io::TableWriter* innovations)
-      : writer_(writer), innovations_(innovations) {}
+  CsvObserver(EstimateStream* rows, io::TableWriter* innovations) : rows_(rows), innovations_(innovations) {}
   void onOutput(const ekf::Ekf& ekf) override {
-    if (writer_ == nullptr) return;
-    writeEstimate(*writer_, ekf.estimate(), ekf.covariance().topLeftCorner<ekf::kNavDim, ekf::kNavDim>(), extra_);
+    if (rows_ == nullptr) return;
+    rows_->push(ekf.estimate(), ekf.covariance().topLeftCorner<ekf::kNavDim, ekf::kNavDim>());
   }
   void onGnss(const ekf::Ekf& ekf, const GnssEpoch& epoch, const ekf::UpdateResult& r) override {
     if (innovations_ == nullptr) return;
@@ -191,9 +191,8 @@ class CsvObserver : public ekf::FilterObserver {
   }
 
  private:
-  io::TrajectoryWriter* writer_;
+  EstimateStream* rows_;
   io::TableWriter* innovations_;
-  std::vector<double> extra_;
   std::vector<double> row_;
 };
 
@@ -328,7 +327,9 @@ Status runFilterEstimators(const config::RunConfig& config, const RunInputs& inp
   }
   const auto t0 = std::chrono::steady_clock::now();
   ekf::Ekf filter(start.state, start.P, options);
-  CsvObserver csv(writer ? &*writer : nullptr, innovations ? &*innovations : nullptr);
+  std::optional<EstimateStream> rows;  // formats ekf.csv on a second thread
+  if (writer) rows.emplace(*writer);
+  CsvObserver csv(rows ? &*rows : nullptr, innovations ? &*innovations : nullptr);
   // With calibration states the RTS pass smooths a second forward run with the filter's final estimates
   // (the smoothed estimate of a constant; see docs/ekf.md#calibration-states).
   const bool calibrating = options.calibrate.any();
@@ -340,6 +341,7 @@ Status runFilterEstimators(const config::RunConfig& config, const RunInputs& inp
   if (recorder) observers.push_back(&*recorder);
   ekf::ObserverFanout fan(observers);
   const ekf::FilterRunSummary summary = ekf::runFilter(inputs.imu, inputs.gnss, filter, fan);
+  if (rows) rows->finish();
   if (Status st = runHealth(summary, inputs); !st) return st;  // the writers' temporaries go with them
   if (writer) {
     if (Status st = writer->commit(); !st) return st;
@@ -374,16 +376,17 @@ Status runFilterEstimators(const config::RunConfig& config, const RunInputs& inp
     auto w = io::TrajectoryWriter::open(outputs.rts_path, io::TrajectoryWriter::Format::kTandemCsv,
                                         estimateColumnNames());
     if (!w) return w.error();
-    std::vector<double> extra;
     Status health = Ok{};
+    EstimateStream smoothed_rows(w.value());  // formats rts.csv on a second thread
     recorder->smooth(  // streamed in time order; a non-finite epoch stops it and nothing is committed
         [&](const ekf::SmoothedEpoch& e) {
           if (health = smoothedHealth(e); !health) return false;
-          writeEstimate(w.value(), e.state, e.P_nav, extra);
+          smoothed_rows.push(e.state, e.P_nav);
           ++smoothed;
           return true;
         },
         &failed);
+    smoothed_rows.finish();
     if (!health) return health;
     if (Status st = w.value().commit(); !st) return st;
     out << "rts: " << smoothed << " epochs smoothed";

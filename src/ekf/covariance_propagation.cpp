@@ -82,13 +82,6 @@ Mat9x21 structuralZeros() {
   return Mat9x21::Ones() - kept.transpose();
 }
 
-bool hasStructure(const Transition& tr) {
-  static const Mat9x21 zeros = structuralZeros();
-  // A sum of magnitudes: zero only when every masked coefficient is (NaN and inf are not).
-  return tr.phi_nn.cwiseProduct(zeros.leftCols<kNavDim>()).cwiseAbs().sum() +
-             tr.phi_ns.cwiseProduct(zeros.rightCols<kSensorDim>()).cwiseAbs().sum() ==
-         0.0;
-}
 
 // The same sums over the nonzeros of any U.
 template <typename X>
@@ -135,8 +128,16 @@ void propagate(const Transition& tr, StateMatrix& P) {
 
 }  // namespace
 
+bool Transition::hasStructure() const {
+  static const Mat9x21 zeros = structuralZeros();
+  // A sum of magnitudes: zero only when every masked coefficient is (NaN and inf are not).
+  return phi_nn.cwiseProduct(zeros.leftCols<kNavDim>()).cwiseAbs().sum() +
+             phi_ns.cwiseProduct(zeros.rightCols<kSensorDim>()).cwiseAbs().sum() ==
+         0.0;
+}
+
 void propagateCovariance(const Transition& tr, StateMatrix& P) {
-  if (hasStructure(tr)) {
+  if (tr.structure_exact || tr.hasStructure()) {
     propagate<true>(tr, P);
   } else {
     propagate<false>(tr, P);

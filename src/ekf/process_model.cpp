@@ -57,24 +57,14 @@ RateJacobians rateJacobians(const NavState& nav, const LocalEarth& e) {
   return j;
 }
 
-// The navigation rows of F: F_nn (9x9) and F_ns (9x12).
-struct NavRows {
-  Eigen::Matrix<double, kNavDim, kNavDim> nn;
-  Eigen::Matrix<double, kNavDim, kSensorDim> ns;  // four non-zero 3x3 blocks (kNsBlocks)
-  Mat3 C;                                         // R_n_b
-};
-
-// The (row, column) of F.ns's non-zero blocks: velocity x (ba, sa), attitude x (bg, sg).
-constexpr int kNsBlocks[4][2] = {{kVel, kBa - kBg}, {kVel, kSa - kBg}, {kAtt, 0}, {kAtt, kSg - kBg}};
-
-NavRows navRows(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b) {
-  NavRows F;
+// Phi = I + F dt over dt (docs/ekf.md eqs. E1-E4), written into tr block by block: F's navigation rows
+// F_nn (9x9) and F_ns (9x12: velocity x (ba, sa), attitude x (bg, sg)) are not formed first. Each
+// coefficient is (F coefficient) * dt, plus 1 on the diagonal, as I + F * dt gives it.
+void fillPhi(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b, double dt, const Mat3& C, Transition& tr) {
   const double h = nav.p_llh.z();
   const LocalEarth e = localEarth(nav);
   const double rm = e.rm, rn = e.rn, t = e.t;
   const Vec3& v = nav.v_eb_n;
-  F.C = nav.q_n_b.toRotationMatrix();
-  const Mat3& C = F.C;
   // The same rates as geodesy::earthRateNed / transportRateNed, from the shared trig.
   const Vec3 w_ie(geodesy::kEarthRate * e.c, 0.0, -geodesy::kEarthRate * e.s);
   const Vec3 w_en(v.y() / rn, -v.x() / rm, -v.y() * t / rn);
@@ -87,31 +77,38 @@ NavRows navRows(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b) {
   const double g = somigliana.g;
   const double dg_dlat = somigliana.dg_dlat;
   const geodesy::Radii r{e.r_meridian, e.r_prime_vertical};
-
-  F.nn.setZero();
-  F.ns.setZero();
-  // Position (docs/ekf.md eq. E1): d/dt of the curvilinear NED error.
-  F.nn.block<3, 3>(kPos, kPos) << -v.z() / rm, 0.0, v.x() / rm,                  //
-      v.y() * t / rm, -(v.z() / rn + v.x() * t / rm), v.y() / rn,                //
+  auto& P = tr.phi_nn;
+  const auto block = [&](int row, int col, const Mat3& F) {
+    P.block<3, 3>(row, col) = F * dt;
+    if (row == col) P.block<3, 3>(row, col).diagonal().array() += 1.0;
+  };
+  // Position (eq. E1): d/dt of the curvilinear NED error.
+  Mat3 F_rr;
+  F_rr << -v.z() / rm, 0.0, v.x() / rm,                  //
+      v.y() * t / rm, -(v.z() / rn + v.x() * t / rm), v.y() / rn,  //
       0.0, 0.0, 0.0;
-  F.nn.block<3, 3>(kPos, kVel) = Mat3::Identity();
+  block(kPos, kPos, F_rr);
+  block(kPos, kVel, Mat3::Identity());
+  P.block<3, 3>(kPos, kAtt).setZero();
   // Velocity (eq. E2).
   Mat3 dg_dr = Mat3::Zero();
   dg_dr(2, 0) = dg_dlat / rm;                                             // d lat = dr_N / (R_M + h)
   dg_dr(2, 2) = 2.0 * g / (std::sqrt(r.meridian * r.prime_vertical) + h);  // g_D grows as h drops
   dg_dr(0, 2) = 8.08e-9 * sin_2lat;                                        // g_N ~ -8.08e-9 h sin 2L
-  F.nn.block<3, 3>(kVel, kPos) = skew(v) * (2.0 * j.wie_r + j.wen_r) + dg_dr;
-  F.nn.block<3, 3>(kVel, kVel) = -skew(Vec3(2.0 * w_ie + w_en)) + skew(v) * j.wen_v;
-  F.nn.block<3, 3>(kVel, kAtt) = -skew(f_n);
-  F.ns.block<3, 3>(kVel, kBa - kBg) = -C;
-  F.ns.block<3, 3>(kVel, kSa - kBg) = -C * f_ib_b.asDiagonal();
+  block(kVel, kPos, skew(v) * (2.0 * j.wie_r + j.wen_r) + dg_dr);
+  block(kVel, kVel, -skew(Vec3(2.0 * w_ie + w_en)) + skew(v) * j.wen_v);
+  block(kVel, kAtt, -skew(f_n));
   // Attitude (eq. E3).
-  F.nn.block<3, 3>(kAtt, kPos) = -(j.wie_r + j.wen_r);
-  F.nn.block<3, 3>(kAtt, kVel) = -j.wen_v;
-  F.nn.block<3, 3>(kAtt, kAtt) = -skew(Vec3(w_ie + w_en));
-  F.ns.block<3, 3>(kAtt, 0) = -C;
-  F.ns.block<3, 3>(kAtt, kSg - kBg) = -C * w_ib_b.asDiagonal();
-  return F;
+  block(kAtt, kPos, -(j.wie_r + j.wen_r));
+  block(kAtt, kVel, -j.wen_v);
+  block(kAtt, kAtt, -skew(Vec3(w_ie + w_en)));
+  // Phi_ns = F_ns dt: its four non-zero blocks; the rest stays zero.
+  auto& S = tr.phi_ns;
+  S.setZero();
+  S.block<3, 3>(kVel, kBa - kBg) = -C * dt;
+  S.block<3, 3>(kVel, kSa - kBg) = (-C * f_ib_b.asDiagonal()) * dt;
+  S.block<3, 3>(kAtt, 0) = -C * dt;
+  S.block<3, 3>(kAtt, kSg - kBg) = (-C * w_ib_b.asDiagonal()) * dt;
 }
 
 }  // namespace
@@ -125,13 +122,13 @@ Transition discreteTransition(const NavState& nav, const Vec3& w_ib_b, const Vec
 
 void discreteTransition(const NavState& nav, const Vec3& w_ib_b, const Vec3& f_ib_b, double dt,
                         const imu::ImuNoise& noise, Transition& tr) {
-  const NavRows F = navRows(nav, w_ib_b, f_ib_b);
-  tr.phi_nn = Eigen::Matrix<double, kNavDim, kNavDim>::Identity() + F.nn * dt;
-  tr.phi_ns.setZero();  // F.ns dt: its zero blocks stay zero
-  for (const auto& b : kNsBlocks) tr.phi_ns.block<3, 3>(b[0], b[1]) = F.ns.block<3, 3>(b[0], b[1]) * dt;
+  const Mat3 C = nav.q_n_b.toRotationMatrix();
+  fillPhi(nav, w_ib_b, f_ib_b, dt, C, tr);
+  // The left-out coefficients are literal zeros times dt, and the velocity rows' east-position column
+  // skew(v) times a zero column (rateJacobians): exact zeros unless v or dt is not finite.
+  tr.structure_exact = nav.v_eb_n.allFinite() && std::isfinite(dt);
   const double decay = std::exp(-dt / noise.corr_time);
   tr.lambda.setConstant(decay);
-  const Mat3& C = F.C;
   tr.q_nn.setZero();
   tr.q_nn.block<3, 3>(kVel, kVel) = C * noise.vrw.cwiseAbs2().asDiagonal() * C.transpose() * dt;
   tr.q_nn.block<3, 3>(kAtt, kAtt) = C * noise.arw.cwiseAbs2().asDiagonal() * C.transpose() * dt;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "tandem/core/rotation.h"
@@ -139,6 +140,52 @@ TEST(ProcessModel, CovariancePropagationOfAnyTransitionEqualsDenseProduct) {
   propagateCovariance(tr, P);
   EXPECT_LT((P - dense).norm(), 1e-12 * dense.norm());
   EXPECT_LT((P - P.transpose()).norm(), 1e-15 * dense.norm());
+}
+
+TEST(ProcessModel, DiscreteTransitionKnowsWhenItsStructureIsExact) {
+  // structure_exact (set without looking at the coefficients) agrees with the coefficient check, at
+  // ordinary and extreme finite states, and is false where a NaN or an infinity reaches Phi.
+  std::mt19937_64 rng(29);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  imu::ImuNoise noise;
+  for (int i = 0; i < 2000; ++i) {
+    FullState s = nominalState(0.0);
+    const double scale = std::pow(10.0, (i % 7) * 50 - 100);  // 1e-100 .. 1e200 m/s
+    s.nav.v_eb_n = scale * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    s.nav.p_llh.x() = (i % 5 == 0 ? 1.5707963 : 1.5) * std::tanh(normal(rng));  // up to ~90 deg
+    s.nav.q_n_b = Eigen::Quaterniond(Eigen::Vector4d(normal(rng), normal(rng), normal(rng), normal(rng)).normalized());
+    const Eigen::Vector3d w = 10.0 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    const Eigen::Vector3d f = 100.0 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    const double dt = std::pow(10.0, -1 - i % 4);
+    const Transition tr = discreteTransition(s.nav, w, f, dt, noise);
+    EXPECT_TRUE(tr.structure_exact) << i;
+    if (tr.phi_nn.allFinite() && tr.phi_ns.allFinite()) {
+      EXPECT_TRUE(tr.hasStructure()) << i;
+    } else {
+      // At 1e200 m/s Phi overflows: the coefficient check refuses any infinity (it multiplies every
+      // coefficient by its mask), so the flag sends it down the structured path instead of the general
+      // one. Both skip the same exact zeros: P is the same, coefficient by coefficient (NaN where NaN).
+      Transition general = tr;
+      general.structure_exact = false;
+      ASSERT_FALSE(general.hasStructure());
+      StateMatrix P_structured = randomCovariance(i), P_general = P_structured;
+      propagateCovariance(tr, P_structured);
+      propagateCovariance(general, P_general);
+      for (int k = 0; k < P_general.size(); ++k) {
+        const double a = P_structured.data()[k], b = P_general.data()[k];
+        EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << i << " " << k << ": " << a << " vs " << b;
+      }
+    }
+  }
+  FullState s = nominalState(0.0);
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    s.nav.v_eb_n = Eigen::Vector3d(1.0, bad, 0.0);
+    const Transition tr = discreteTransition(s.nav, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, -9.8), 0.005, noise);
+    EXPECT_FALSE(tr.structure_exact);
+    EXPECT_FALSE(tr.hasStructure());  // the general path then carries the NaN into P, as the dense product
+  }
+  Transition by_hand;
+  EXPECT_FALSE(by_hand.structure_exact);
 }
 
 TEST(ProcessModel, BlockBackpropagationEqualsDenseProduct) {

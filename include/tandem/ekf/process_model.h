@@ -30,8 +30,14 @@ struct Transition {
   // Discrete noise: nav block (velocity and attitude 3x3 blocks) and sensor diagonal.
   Eigen::Matrix<double, kNavDim, kNavDim> q_nn;
   Eigen::Matrix<double, kSensorDim, 1> q_ss;
+  // Set by discreteTransition when every coefficient its structure (docs/ekf.md eqs. E1-E4) leaves out
+  // is an exact zero (they are products with literal zeros: exact for a finite velocity and dt), so that
+  // propagateCovariance need not check them; whoever writes phi_nn or phi_ns by hand leaves it false.
+  bool structure_exact = false;
 
   StateMatrix densePhi() const;
+  // Checks, coefficient by coefficient, that Phi has discreteTransition's structure.
+  bool hasStructure() const;
   StateMatrix denseQ() const;
 };
 

@@ -1,0 +1,56 @@
+#pragma once
+// Formats and writes estimator rows on a second thread while the estimator runs (issue 14: the
+// full-rate CSV is a third of `tandem run -e ekf`). The rows, their order and their text are those
+// of writeEstimate called in the estimator's loop: only the thread that formats them differs.
+// On a machine with one hardware thread the rows are written in push() itself. The queue holds at most
+// kChunksInFlight chunks: push() waits when the writer falls behind.
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "commands/estimate_columns.h"
+
+namespace tandem::app {
+
+class EstimateStream {
+ public:
+  using NavCovariance = Eigen::Matrix<double, ekf::kNavDim, ekf::kNavDim>;
+
+  // `writer` must outlive the stream; nothing else may write to it until finish() returns.
+  // threaded false: every row written in push() (what a one-thread machine gets).
+  explicit EstimateStream(io::TrajectoryWriter& writer, bool threaded = std::thread::hardware_concurrency() >= 2);
+  ~EstimateStream();  // finish()
+  EstimateStream(const EstimateStream&) = delete;
+  EstimateStream& operator=(const EstimateStream&) = delete;
+
+  void push(const ins::FullState& state, const NavCovariance& P_nav);
+  // Every pushed row written to the writer (not committed); the thread joined. Idempotent.
+  void finish();
+
+ private:
+  struct Row {
+    ins::FullState state;
+    EstimateSpread spread;  // 15 of P_nav's 81 numbers
+  };
+  using Chunk = std::vector<Row>;
+  static constexpr std::size_t kChunkRows = 512;
+  static constexpr std::size_t kChunksInFlight = 4;  // bounds the memory: 4 x 512 rows of ~0.3 kB
+
+  void hand(Chunk&& chunk);  // to the writer thread, waiting while kChunksInFlight are queued
+  void drain();              // the writer thread
+  void writeRows(const Chunk& chunk);
+
+  io::TrajectoryWriter& writer_;
+  std::vector<double> extra_;  // the writer thread's row buffer
+  Chunk filling_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Chunk> queued_;
+  std::vector<Chunk> spare_;  // written chunks, reused
+  bool closing_ = false;
+  std::thread thread_;
+};
+
+}  // namespace tandem::app
