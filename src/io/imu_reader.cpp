@@ -1,6 +1,7 @@
 #include "tandem/io/imu_reader.h"
 
 #include <cmath>
+#include <thread>
 
 #include "tandem/imu/plausibility.h"
 #include "text_reader.h"
@@ -51,6 +52,28 @@ std::optional<Error> checkPhysical(const LineReader& reader, const Eigen::Vector
                       " m/s^2 (expected below 1e4 rad/s and 1e6 m/s^2): a corrupt record or a wrong unit");
 }
 
+// Files from which a second thread reads the tail, and how much of it at most (its rows are held
+// until the first thread gets there: ~56 bytes each).
+constexpr std::size_t kTailMinBytes = std::size_t{4} << 20;
+constexpr std::size_t kTailMaxBytes = std::size_t{256} << 20;
+
+// The tail's rows through `accept`, as if `reader` had read them (the first is the line it holds,
+// counted by the caller), then `reader` continues after them.
+template <typename Accept>
+std::optional<Error> acceptTail(const detail::TailRows& tail, LineReader& reader, ReadReport& report,
+                                Accept& accept) {
+  const long first_line = reader.lineNumber();
+  for (std::size_t i = 0; i < tail.rows(); ++i) {
+    if (i > 0) reader.countLine();
+    if (auto e = accept(Timestamp::fromNanoseconds(tail.timeNs(i)), tail.values(i))) return e;
+    if (i > 0) ++report.rows;
+  }
+  if (!reader.seek(tail.stopOffset(), first_line + static_cast<long>(tail.rows()) - 1)) {
+    return reader.error("cannot position the file after this line");
+  }
+  return std::nullopt;
+}
+
 Error noData(const LineReader& reader, const char* layout) {
   return reader.errorAt(0, std::string("no data rows (expected lines of ") + layout + ")");
 }
@@ -85,9 +108,19 @@ Result<imu::ImuLog> readImuIncrements(const std::string& path, double nominal_ra
     log.push_back(sample);
     return std::nullopt;
   };
+  // A large log's last half (up to kTailMaxBytes) is parsed on a second thread meanwhile.
+  std::optional<detail::TailRows> tail;
+  if (reader.sizeBytes() >= kTailMinBytes && std::thread::hardware_concurrency() >= 2) {
+    tail.emplace(path, reader.sizeBytes(), 6, kTailMaxBytes);
+  }
   const std::optional<Error> error = detail::forEachDataRow(
       reader, rep, 7, kIncrementLayout, 7,
       [&](std::string_view line, std::optional<Error>& row_error) {
+        if (tail && !log.empty() && reader.lineOffset() == tail->startOffset() && tail->wait() && tail->rows() > 0) {
+          row_error = acceptTail(*tail, reader, rep, accept);
+          tail.reset();
+          return true;
+        }
         std::int64_t t_ns = 0;
         double values[6];
         if (!detail::parseTimeAndFiniteNumbers(line, 6, t_ns, values)) return false;

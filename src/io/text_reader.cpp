@@ -40,6 +40,7 @@ bool LineReader::refill() {
   if (eof_) return false;
   // Keep the unconsumed tail (a partial line), grow if a line fills the block.
   std::memmove(buffer_.data(), buffer_.data() + begin_, end_ - begin_);
+  buffer_offset_ += begin_;
   end_ -= begin_;
   begin_ = 0;
   if (end_ == buffer_.size()) buffer_.resize(2 * buffer_.size());
@@ -94,9 +95,21 @@ void LineReader::unread() {
   --line_number_;
 }
 
+bool LineReader::seek(std::size_t offset, long lines_before) {
+  if (std::fseek(file_.get(), static_cast<long>(offset), SEEK_SET) != 0) return false;
+  begin_ = end_ = line_start_ = 0;
+  buffer_offset_ = offset;
+  can_unread_ = false;
+  at_file_start_ = false;
+  eof_ = false;
+  read_failed_ = false;
+  line_number_ = lines_before;
+  return true;
+}
+
 void LineReader::rewind() {
   std::rewind(file_.get());
-  begin_ = end_ = line_start_ = 0;
+  begin_ = end_ = line_start_ = buffer_offset_ = 0;
   can_unread_ = false;
   at_file_start_ = true;
   eof_ = false;

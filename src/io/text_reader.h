@@ -37,6 +37,15 @@ class LineReader {
   void unread();
   // Back to the first line.
   void rewind();
+  // The file offset of the line next() returned last, and of the byte after it (its terminator included).
+  std::size_t lineOffset() const { return buffer_offset_ + line_start_; }
+  std::size_t consumedOffset() const { return buffer_offset_ + begin_; }
+  // One more line counted (for lines read elsewhere: TailRows).
+  void countLine() { ++line_number_; }
+  // Continues at file offset `offset` (the start of a line) as if `lines_before` lines preceded it;
+  // the line terminator stays the one found at the start (for a reader that read nothing yet: '\n').
+  // False when the file cannot be positioned there.
+  bool seek(std::size_t offset, long lines_before);
   bool readFailed() const { return read_failed_; }
   std::size_t sizeBytes() const { return size_bytes_; }  // for reserve() estimates
   long lineNumber() const { return line_number_; }
@@ -60,6 +69,7 @@ class LineReader {
   std::size_t begin_ = 0;  // unconsumed data is buffer_[begin_, end_)
   std::size_t end_ = 0;
   std::size_t line_start_ = 0;
+  std::size_t buffer_offset_ = 0;  // the file offset of buffer_[0]
   bool can_unread_ = false;
   bool at_file_start_ = true;
   bool eof_ = false;
@@ -186,6 +196,38 @@ class TimeSequenceChecker {
   double nominal_period_s_;
   std::optional<Timestamp> last_;
   long last_line_ = 0;
+};
+
+// The rows parseTimeAndFiniteNumbers(line, count) takes at the end of a file, read on a second thread
+// while the caller reads the beginning: from the first line after `split` (the last min(half,
+// max_bytes) of the file) up to the first line it does not take, or the end of the file. The
+// caller, reaching startOffset() with its own reader, uses the rows instead of reading them, then
+// continues at stopOffset(): the same rows, values and line numbers as reading every line itself.
+class TailRows {
+ public:
+  TailRows(const std::string& path, std::size_t size_bytes, std::size_t count, std::size_t max_bytes);
+  ~TailRows();
+  TailRows(const TailRows&) = delete;
+  TailRows& operator=(const TailRows&) = delete;
+
+  std::size_t startOffset() const { return start_; }  // known at construction
+  // Waits for the thread. False when it could not read (the caller reads on by itself).
+  bool wait();
+  std::size_t rows() const { return t_ns_.size(); }
+  std::size_t stopOffset() const { return stop_; }
+  std::int64_t timeNs(std::size_t row) const { return t_ns_[row]; }
+  const double* values(std::size_t row) const { return values_.data() + row * count_; }
+
+ private:
+  void run(const std::string& path);
+  std::size_t count_;
+  std::size_t split_;
+  std::size_t start_ = 0, stop_ = 0;
+  bool ok_ = false;
+  std::vector<std::int64_t> t_ns_;
+  std::vector<double> values_;
+  struct Thread;
+  std::unique_ptr<Thread> thread_;
 };
 
 // Gap notes listed individually before a summary note takes over.

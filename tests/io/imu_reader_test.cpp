@@ -209,3 +209,89 @@ TEST(ImuIncrementsSpeed, OneHourAt200HzReadsWellUnderASecond) {
 
 }  // namespace
 }  // namespace tandem::io
+
+namespace tandem::io {
+namespace {
+
+// A large log (beyond the size from which a second thread reads the last half) reads the same rows,
+// values, line numbers, notes and errors as line by line: the rows are made here, and every error's
+// line is known.
+class LargeImuLog : public ::testing::Test {
+ protected:
+  static constexpr int kRows = 60000;  // ~7 MB of text
+  std::string text(const std::string& eol = "\n", int bad_line = 0, const std::string& bad = "") {
+    std::string out = "# header" + eol;
+    char row[256];
+    for (int i = 0; i < kRows; ++i) {
+      const int line = i + 2;
+      if (line == bad_line) {
+        out += bad + eol;
+        continue;
+      }
+      const double t = 1000.0 + 0.005 * i + (i >= 50000 ? 0.5 : 0.0);  // one gap in the tail
+      std::snprintf(row, sizeof row, "%.3f %.17g %.17g %.17g %.17g %.17g %.17g", t, value(i, 0), value(i, 1),
+                    value(i, 2), value(i, 3), value(i, 4), value(i, 5));
+      out += row + eol;
+    }
+    return out;
+  }
+  static double value(int i, int k) { return std::sin(0.37 * i + k) * std::pow(10.0, -k - 3) + 1e-9 * i; }
+  TempDir dir_;
+};
+
+TEST_F(LargeImuLog, ReadsEveryRowAsWritten) {
+  for (const std::string eol : {"\n", "\r\n"}) {
+    std::string content = text(eol);
+    if (eol == "\n") content.pop_back();  // and no final newline
+    const std::string path = dir_.write("imu.txt", content);
+    ReadReport report;
+    Result<imu::ImuLog> log = readImuIncrements(path, 200.0, &report);
+    ASSERT_TRUE(log.ok()) << log.error().message;
+    ASSERT_EQ(log.value().size(), static_cast<std::size_t>(kRows));
+    EXPECT_EQ(report.rows, static_cast<std::size_t>(kRows));
+    EXPECT_EQ(report.comment_lines, 1u);
+    ASSERT_EQ(report.gaps, 1u);
+    ASSERT_FALSE(report.notes.empty());
+    EXPECT_NE(report.notes.front().find("imu.txt:50002"), std::string::npos) << report.notes.front();
+    for (int i = 0; i < kRows; ++i) {
+      const imu::ImuSample& s = log.value()[static_cast<std::size_t>(i)];
+      ASSERT_EQ(s.t.ns(), 1'000'000'000'000LL + 5'000'000LL * i + (i >= 50000 ? 500'000'000LL : 0)) << i;
+      ASSERT_EQ(s.dtheta_b.x(), value(i, 0)) << i;
+      ASSERT_EQ(s.dv_b.z(), value(i, 5)) << i;
+      if (i > 0) {
+        ASSERT_EQ(s.dt, secondsBetween(log.value()[static_cast<std::size_t>(i - 1)].t, s.t)) << i;
+      }
+    }
+  }
+}
+
+TEST_F(LargeImuLog, ErrorsInTheTailNameTheirLine) {
+  const struct {
+    int line;
+    std::string bad, expected;
+  } cases[] = {
+      {50123, "1250.0 1 2 3 x 5 6", "imu.txt:50123: expected a finite number in column 5"},
+      {45001, "1000.0 1e-5 1e-5 1e-5 1e-3 1e-3 1e-3", "imu.txt:45001:"},  // time goes back
+      {55555, "1500.0 1 2 3 4 5 6 7", "imu.txt:55555: expected 7 columns (as on line 2), found 8"},
+      {58000, "1600.0 1e9 2 3 4 5 6", "imu.txt:58000: not a physical IMU value"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = dir_.write("imu.txt", text("\n", c.line, c.bad));
+    Result<imu::ImuLog> log = readImuIncrements(path, 200.0, nullptr);
+    ASSERT_FALSE(log.ok()) << c.line;
+    EXPECT_NE(log.error().message.find(c.expected), std::string::npos) << log.error().message;
+  }
+  // A comment and a blank line in the tail are skipped and counted as at the start.
+  std::string content = text("\n", 52000, "# a note");
+  content.insert(content.rfind('\n', content.size() - 100) + 1, "\n");
+  content.insert(content.rfind('\n', content.size() - 1500) + 1, "  \t\n");
+  const std::string path = dir_.write("imu.txt", content);
+  ReadReport report;
+  Result<imu::ImuLog> log = readImuIncrements(path, 200.0, &report);
+  ASSERT_TRUE(log.ok()) << log.error().message;
+  EXPECT_EQ(report.rows, static_cast<std::size_t>(kRows - 1));
+  EXPECT_EQ(report.comment_lines, 2u);
+}
+
+}  // namespace
+}  // namespace tandem::io
