@@ -13,6 +13,7 @@
 
 #include "commands/calibration_outputs.h"
 #include "commands/estimate_columns.h"
+#include "commands/estimate_stream.h"
 #include "tandem/config/calibration_config.h"
 #include "tandem/io/trajectory_io.h"
 #include "tandem/smoother/batch.h"
@@ -43,10 +44,10 @@ void keepFreedMemory() {
   (void)done;
 }
 
-// A sink that writes the filter's CSV columns.
-smoother::OutputSink csvSink(io::TrajectoryWriter& writer, std::vector<double>& extra) {
-  return [&writer, &extra](const ins::FullState& s, const ekf::StateMatrix& P) {
-    writeEstimate(writer, s, P.topLeftCorner<ekf::kNavDim, ekf::kNavDim>(), extra);
+// A sink that writes the filter's CSV columns (formatted on the stream's thread).
+smoother::OutputSink csvSink(EstimateStream& rows) {
+  return [&rows](const ins::FullState& s, const ekf::StateMatrix& P) {
+    rows.push(s, P.topLeftCorner<ekf::kNavDim, ekf::kNavDim>());
   };
 }
 
@@ -163,7 +164,6 @@ Status runSmootherEstimators(const config::RunConfig& config, const RunInputs& i
     return io::TrajectoryWriter::open(path, io::TrajectoryWriter::Format::kTandemCsv,
                                       estimateColumnNames());
   };
-  std::vector<double> extra;
   if (!outputs.window_path.empty() || !outputs.window_rt_path.empty()) {
     std::optional<io::TrajectoryWriter> lag, rt;
     if (!outputs.window_path.empty()) {
@@ -176,11 +176,16 @@ Status runSmootherEstimators(const config::RunConfig& config, const RunInputs& i
       if (!w) return w.error();
       rt.emplace(std::move(w).value());
     }
+    std::optional<EstimateStream> lag_rows, rt_rows;
+    if (lag) lag_rows.emplace(*lag);
+    if (rt) rt_rows.emplace(*rt);
     const smoother::OutputSink none = [](const ins::FullState&, const ekf::StateMatrix&) {};
     const smoother::WindowStats st =
         smoother::runWindow(inputs.imu, inputs.gnss, start.state, start.P, withoutCalibration(o),
-                            lag ? csvSink(*lag, extra) : none, rt ? csvSink(*rt, extra) : none);
+                            lag ? csvSink(*lag_rows) : none, rt ? csvSink(*rt_rows) : none);
     if (!st.failure.empty()) return Error{"window: " + st.failure + "; nothing written"};
+    if (lag_rows) lag_rows->finish();
+    if (rt_rows) rt_rows->finish();
     if (lag) {
       if (Status s = lag->commit(); !s) return s;
     }
@@ -196,7 +201,10 @@ Status runSmootherEstimators(const config::RunConfig& config, const RunInputs& i
     if (!r.stats.failure.empty()) return Error{"batch: " + r.stats.failure + "; nothing written"};
     auto w = open(outputs.batch_path);
     if (!w) return w.error();
-    smoother::emitBatchOutput(r, csvSink(w.value(), extra));
+    {
+      EstimateStream rows(w.value());
+      smoother::emitBatchOutput(r, csvSink(rows));
+    }
     const bool calibration_files = r.calibration && !outputs.calibration_path.empty();
     if (calibration_files) {
       if (Status s = writeCalibrationOutputs(config, *r.calibration, outputs); !s) return s;
