@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ostream>
 #include <sstream>
 
@@ -115,6 +116,15 @@ Result<FilterSetup> initialFilterState(const config::RunConfig& config, const Ru
     start.state.sensors.gyro_bias += aligned.value().gyro_bias;
     start.how = aligned.value().method;
     start.heading_converged = aligned.value().heading_converged;
+    if (const std::optional<NavState>& at_rest = aligned.value().levelled_start) {
+      FilterSetup::BeforeHeading before;
+      before.state.nav = *at_rest;
+      before.state.sensors = start.state.sensors;
+      const double uniform_heading_std = units::kPi / std::sqrt(3.0);  // of a heading uniform in (-pi, pi]
+      before.P = ekf::initialCovariance(ini.pos_std_n, ini.vel_std_n,
+                                        Eigen::Vector3d(rpy_std.x(), rpy_std.y(), uniform_heading_std), options.noise);
+      start.before_heading = before;
+    }
     // The estimated heading's own std replaces the configured yaw std.
     if (aligned.value().yaw_std) rpy_std.z() = *aligned.value().yaw_std;
   }

@@ -26,6 +26,13 @@ struct FilterSetup {
   std::string how;  // how the initial state was obtained
   bool heading_converged = true;  // false: started with a wide heading std (the log never showed it)
   double time_offset0 = 0.0;      // the config's imu.time_offset_s (the calibration states' origin) [s]
+  // A static start whose heading was found later (ins::AlignmentResult::levelled_start): the state
+  // there, yaw open (std of a uniform heading), where the window begins (docs/smoother.md).
+  struct BeforeHeading {
+    ins::FullState state;
+    ekf::StateMatrix P;
+  };
+  std::optional<BeforeHeading> before_heading;
 };
 Result<FilterSetup> filterSetup(const config::RunConfig& config, const RunInputs& inputs);
 // The start of the free-inertial `ins`: the filter's (aligned, sensors compensated) with a gnss section,

@@ -14,6 +14,7 @@
 #include "commands/calibration_outputs.h"
 #include "commands/estimate_columns.h"
 #include "commands/estimate_stream.h"
+#include "tandem/core/rotation.h"
 #include "tandem/config/calibration_config.h"
 #include "tandem/io/trajectory_io.h"
 #include "tandem/smoother/batch.h"
@@ -89,6 +90,21 @@ smoother::SmootherOptions withoutCalibration(smoother::SmootherOptions o) {
   return o;
 }
 
+// Where the window begins: at a static start before the heading was found (its yaw held open until
+// the heading estimator's epoch, SmootherOptions::window_heading_fix), else where the filter does.
+struct WindowStart {
+  const ins::FullState& state;
+  const ekf::StateMatrix& P;
+  smoother::SmootherOptions options;
+};
+WindowStart windowStart(const FilterSetup& start, const smoother::SmootherOptions& o) {
+  smoother::SmootherOptions options = withoutCalibration(o);
+  if (!start.before_heading) return {start.state, start.P, options};
+  options.window_heading_fix = smoother::SmootherOptions::HeadingFix{start.state.nav.t,
+                                                                     eulerFromQuat(start.state.nav.q_n_b).z()};
+  return {start.before_heading->state, start.before_heading->P, options};
+}
+
 }  // namespace
 
 std::string windowSummary(const smoother::WindowStats& st, const smoother::SmootherOptions& o) {
@@ -108,6 +124,12 @@ std::string windowSummary(const smoother::WindowStats& st, const smoother::Smoot
   if (o.zupt) s << "; ZUPT/ZARU " << st.zupt_factors << " factors, " << st.zupt_dropped << " static epochs dropped";
   if (st.not_converged > 0) s << "; " << st.not_converged << " solves stopped at the iteration limit";
   if (st.covariance_failures > 0) s << "; " << st.covariance_failures << " covariances not positive definite";
+  if (o.window_heading_fix) {
+    s.precision(10);
+    s << "; began at the static start with its yaw open, turned to the heading at " << o.window_heading_fix->t.seconds()
+      << " s (no rows before)";
+    s.precision(3);
+  }
   s << " (" << st.wall_s << " s)";
   return s.str();
 }
@@ -180,9 +202,9 @@ Status runSmootherEstimators(const config::RunConfig& config, const RunInputs& i
     if (lag) lag_rows.emplace(*lag);
     if (rt) rt_rows.emplace(*rt);
     const smoother::OutputSink none = [](const ins::FullState&, const ekf::StateMatrix&) {};
-    const smoother::WindowStats st =
-        smoother::runWindow(inputs.imu, inputs.gnss, start.state, start.P, withoutCalibration(o),
-                            lag ? csvSink(*lag_rows) : none, rt ? csvSink(*rt_rows) : none);
+    const WindowStart from = windowStart(start, o);
+    const smoother::WindowStats st = smoother::runWindow(inputs.imu, inputs.gnss, from.state, from.P, from.options,
+                                                         lag ? csvSink(*lag_rows) : none, rt ? csvSink(*rt_rows) : none);
     if (!st.failure.empty()) return Error{"window: " + st.failure + "; nothing written"};
     if (lag_rows) lag_rows->finish();
     if (rt_rows) rt_rows->finish();
@@ -192,7 +214,7 @@ Status runSmootherEstimators(const config::RunConfig& config, const RunInputs& i
     if (rt) {
       if (Status s = rt->commit(); !s) return s;
     }
-    out << "window: " << windowSummary(st, o) << "\n";
+    out << "window: " << windowSummary(st, from.options) << "\n";
   }
   if (!outputs.batch_path.empty()) {
     const auto t0 = Clock::now();
@@ -236,16 +258,16 @@ Result<std::vector<EstimatorOutput>> runSmootherFamily(const EstimatorContext& c
     EstimatorOutput lag, rt;
     lag.trajectory.name = "window";
     rt.trajectory.name = "window_rt";
+    const WindowStart from = windowStart(start, o);
     const smoother::WindowStats st =
-        smoother::runWindow(context.inputs.imu, context.inputs.gnss, start.state, start.P,
-                            withoutCalibration(o),
+        smoother::runWindow(context.inputs.imu, context.inputs.gnss, from.state, from.P, from.options,
                             memorySink(lag.trajectory, context.keep_covariance),
                             memorySink(rt.trajectory, context.keep_covariance));
     if (!st.failure.empty()) return Error{"window: " + st.failure};
     const double seconds = secondsSince(t0);
     for (EstimatorOutput* e : {&lag, &rt}) {
       e->run_time_s = seconds;
-      e->summary = windowSummary(st, o);
+      e->summary = windowSummary(st, from.options);
       e->gnss_used = st.gnss_used;
     }
     if (wants(members, "window")) v.push_back(std::move(lag));

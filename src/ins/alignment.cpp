@@ -95,7 +95,18 @@ Result<AlignmentResult> alignFromLogStart(const imu::ImuLog& log, const std::vec
   }
 
   if (options.method != AlignmentOptions::Method::kTrack) {
-    return detail::alignByYawGsf(log, gnss, options, static_end, level, still.duration >= 1.0, result);
+    Result<AlignmentResult> aligned =
+        detail::alignByYawGsf(log, gnss, options, static_end, level, still.duration >= 1.0, result);
+    if (aligned && still.duration >= 1.0 && aligned.value().heading_converged) {
+      NavState at_rest;
+      at_rest.t = log_start;
+      at_rest.q_n_b = quatFromEuler(Eigen::Vector3d(level.x(), level.y(), 0.0));
+      at_rest.p_llh = geodesy::imuPositionFromAntennaLlh(gnss.front().p_llh, at_rest.q_n_b.toRotationMatrix(),
+                                                         options.p_b_a_b);
+      at_rest.v_eb_n.setZero();
+      aligned.value().levelled_start = at_rest;
+    }
+    return aligned;
   }
 
   // Heading from the GNSS track: first epoch after the static start faster than min_speed.

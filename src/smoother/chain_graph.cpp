@@ -307,6 +307,7 @@ void ChainGraph::deactivate(GnssFactorState& g) {
 
 void ChainGraph::addInitialPrior(const ins::StateMatrix& P0) {
   ChainNode& n = nodes_.front();
+  if (n.prior_id != nullptr) problem_->RemoveResidualBlock(n.prior_id);  // re-centred: the old one goes
   n.prior.reset(factors::LinearPrior::fromCovariance(n.nav.data(), n.sensors.data(), P0));
   n.prior_id = addResidual(n.prior.get(), nullptr, n.nav.data(), n.sensors.data());
 }

@@ -4,7 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <optional>
 
+#include "tandem/core/rotation.h"
+#include "tandem/geodesy/antenna.h"
 #include "tandem/smoother/node_schedule.h"
 
 namespace tandem::smoother {
@@ -51,7 +54,8 @@ class Window {
         stats_(stats),
         graph_(graphOptions(options), gnss, true),
         mech_rt_(initial.nav),
-        mech_lag_(initial.nav) {}
+        mech_lag_(initial.nav),
+        fix_(options.window_heading_fix) {}
 
   void run(const ins::FullState& initial, const ins::StateMatrix& P0) {
     if (!ins::isFinite(initial) || !P0.allFinite()) {
@@ -60,6 +64,7 @@ class Window {
     }
     graph_.addNode(sched_.nodes[0], initial, nullptr, false);
     graph_.addInitialPrior(P0);
+    P0_ = P0;
     gateGnss(sched_.nodes[0], P0);
     first_index_ = 0;
     solveNewest();
@@ -76,6 +81,8 @@ class Window {
         return;
       }
       graph_.addNode(sched_.nodes[k], predicted, &sched_.intervals[k - 1], false);
+      const bool turned = fix_ && sched_.nodes[k].t >= fix_->t;
+      if (turned) turnToHeading();
       stats_.zupt_factors = graph_.zuptFactors();
       stats_.zupt_dropped = graph_.zuptDropped();
       const factors::NodeMatrix P_pred = graph_.predictNewest(newest_.P);
@@ -85,19 +92,24 @@ class Window {
       // estimate (and the node's initial value) until the next solve; solved when that update is
       // not finite.
       factors::NodeMatrix P_updated;
-      if (unsolved_ < static_cast<std::size_t>(std::max(options_.window_solve_every, 1)) &&
-          k + 1 < sched_.nodes.size() && newestMayWait() && graph_.updateNewest(P_pred, &P_updated)) {
+      const bool held = fix_.has_value();  // before the heading: no solve (nothing is written from it)
+      if (!turned && (held || (unsolved_ < static_cast<std::size_t>(std::max(options_.window_solve_every, 1)) &&
+                               k + 1 < sched_.nodes.size() && newestMayWait())) &&
+          graph_.updateNewest(P_pred, &P_updated)) {
         newest_ = estimateOf(graph_.node(graph_.size() - 1), P_updated);
       } else {
         solveNewest();
         if (!stats_.failure.empty()) return;
       }
       if (sched_.intervals[k - 1].output_at_end.back()) realtime_(newest_.state, newest_.P);
-      while (graph_.size() > 1 &&
+      while (!fix_ && graph_.size() > 1 &&
              secondsBetween(graph_.node(0).t, graph_.node(graph_.size() - 1).t) >
                  options_.window_s) {
         leaveOldest();
       }
+    }
+    if (fix_ && stats_.failure.empty()) {
+      stats_.failure = "the heading fix at t = " + std::to_string(fix_->t.seconds()) + " s is after the last node";
     }
     if (!stats_.failure.empty()) return;  // nothing more to emit: the caller discards the outputs
     // The realtime tail after the last node, then the last window, fully smoothed.
@@ -107,6 +119,27 @@ class Window {
   }
 
  private:
+  // SmootherOptions::window_heading_fix: every node turned about the vertical by the difference
+  // between the fix's yaw and the newest node's (q_n_b <- R_z q_n_b, v_n <- R_z v_n, each IMU
+  // position moved so that its antenna stays where it was: the GNSS saw the antenna), and the
+  // initial prior re-centred on the first node's turned values with its open yaw std.
+  void turnToHeading() {
+    const double yaw_now = eulerFromQuat(graph_.node(graph_.size() - 1).state().nav.q_n_b).z();
+    const Eigen::Quaterniond R_z = quatExp(Eigen::Vector3d(0.0, 0.0, wrapPi(fix_->yaw - yaw_now)));
+    const Eigen::Vector3d& lever = options_.p_b_a_b;
+    for (std::size_t k = 0; k < graph_.size(); ++k) {
+      ins::FullState s = graph_.node(k).state();
+      const Eigen::Vector3d p_antenna = geodesy::antennaPositionLlh(s.nav.p_llh, s.nav.q_n_b.toRotationMatrix(), lever);
+      s.nav.q_n_b = (R_z * s.nav.q_n_b).normalized();
+      s.nav.v_eb_n = R_z * s.nav.v_eb_n;
+      s.nav.p_llh = geodesy::imuPositionFromAntennaLlh(p_antenna, s.nav.q_n_b.toRotationMatrix(), lever);
+      graph_.node(k).setState(s);
+    }
+    graph_.addInitialPrior(P0_);
+    fix_.reset();
+    just_turned_ = true;
+  }
+
   void emitRealtime(const NavState& s, const NodeEstimate& from) {
     ins::FullState row;
     row.nav = s;
@@ -145,8 +178,12 @@ class Window {
     const double t0 = cpuNow();
     int iterations = 0;
     const auto solve = [&]() {
+      // The first solve after the turn (turnToHeading) moves every held node: to convergence, as
+      // the batch, before the nodes start leaving with that linearization.
+      const int max_iterations = just_turned_ ? std::max(options_.max_iterations, options_.window_max_iterations)
+                                              : options_.window_max_iterations;
       const ceres::Solver::Summary s =
-          graph_.solve(options_.window_max_iterations, options_.window_function_tolerance,
+          graph_.solve(max_iterations, options_.window_function_tolerance,
                        options_.window_model_stop ? options_.window_function_tolerance : 0.0);
       iterations += static_cast<int>(s.iterations.size());
       ++stats_.solves;
@@ -162,6 +199,7 @@ class Window {
       }
     };
     solve();
+    just_turned_ = false;
     if (!stats_.failure.empty()) return;
     // The GNSS of every node added since the last solve.
     const OutlierCounts c =
@@ -254,7 +292,18 @@ class Window {
   std::size_t unsolved_ = 1;  // nodes added since the last solve
   bool converged_ = true;     // the last solve did not stop at the iteration limit
   std::size_t first_index_ = 0;  // schedule index of the window's oldest node
+  std::optional<SmootherOptions::HeadingFix> fix_;  // pending: the nodes are held and not yet turned
+  ins::StateMatrix P0_;
+  bool just_turned_ = false;
 };
+
+// The rows of `sink` from `t0` on (SmootherOptions::window_heading_fix: none before the heading).
+OutputSink from(const OutputSink& sink, std::optional<Timestamp> t0) {
+  if (!t0) return sink;
+  return [&sink, t = *t0](const ins::FullState& s, const ins::StateMatrix& P) {
+    if (s.nav.t >= t) sink(s, P);
+  };
+}
 
 }  // namespace
 
@@ -272,7 +321,10 @@ WindowStats runWindow(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss
   for (const NodeSpec& n : sched.nodes) {
     if (n.gnss_index >= 0) stats.gnss_used.push_back(n.t);
   }
-  Window window(sched, gnss, initial, options, lagged, realtime, stats);
+  std::optional<Timestamp> first_row;
+  if (options.window_heading_fix) first_row = options.window_heading_fix->t;
+  const OutputSink lagged_rows = from(lagged, first_row), realtime_rows = from(realtime, first_row);
+  Window window(sched, gnss, initial, options, lagged_rows, realtime_rows, stats);
   window.run(initial, P0);
   stats.total_s = cpuNow() - c0;
   stats.wall_s = since(t0);

@@ -73,6 +73,11 @@ struct AlignmentResult {
   // heading_converged false: the log never showed it (the std is then wide).
   std::optional<double> yaw_std;
   bool heading_converged = true;
+  // A static start with the heading found later in motion (Gaussian-sum estimator): the levelled
+  // attitude with yaw 0 (the heading not known yet) at the log's (or `start`'s) first instant, at
+  // rest at the first GNSS position (the lever arm turned with yaw 0). Where an estimator that can
+  // hold its yaw open (the window, docs/smoother.md#starting-before-the-heading) begins.
+  std::optional<NavState> levelled_start;
 };
 
 // Aligns from the IMU log (body axes) and the GNSS epochs (at the antenna).

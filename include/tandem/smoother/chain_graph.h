@@ -161,7 +161,8 @@ class ChainGraph {
   // (nothing changed) when the update is not finite. The window's estimate at a node it does
   // not solve.
   bool updateNewest(const factors::NodeMatrix& P_pred, factors::NodeMatrix* P_updated);
-  // The initial-state prior on the first node: P0 in the filter's error coordinates.
+  // The initial-state prior on the first node: P0 in the filter's error coordinates, about the
+  // node's current values (replacing a prior it has).
   void addInitialPrior(const ins::StateMatrix& P0);
 
   // Returns termination FAILURE (with the reason in message) instead of solving when a

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <optional>
 
+#include "tandem/core/time.h"
 #include "tandem/ins/measurement_options.h"
 #include "tandem/preint/preintegration.h"
 
@@ -113,6 +114,18 @@ struct SmootherOptions : ins::MeasurementOptions {
   // bound). At 4 Hz GNSS the fixed limits re-integrated ~1.1 IMU factors per node, each
   // followed by a re-solve of the window. 0: the fixed limits, as the batch.
   double window_reintegration_reference_s = 1.0;
+
+  // Window only, set by the caller (not a config key): the window started before its heading was
+  // known (a levelled static start, yaw open). Nothing is marginalized before `t`; at the first node
+  // at or after it every node is turned about the vertical (antenna positions kept) so that that
+  // node's yaw is `yaw` (the heading estimator's, found from the data up to t), the initial prior
+  // is re-centred there, and the window solves; no row is written for an instant before `t`
+  // (docs/smoother.md#starting-before-the-heading).
+  struct HeadingFix {
+    Timestamp t;
+    double yaw = 0.0;  // [rad]
+  };
+  std::optional<HeadingFix> window_heading_fix;
 };
 
 }  // namespace tandem::smoother
