@@ -281,6 +281,25 @@ NodeMatrix firstNodeCovariance(const ChainInformation& info, bool* ok) {
   return inverseOf(R, ok);
 }
 
+NodeMatrix firstNodeCovarianceKeepingSweep(ChainInformation& info, bool* ok) {
+  if (ok != nullptr) *ok = true;
+  const std::size_t n = info.diagonal.size();
+  if (n == 1) return inverseOf(info.diagonal[0], ok);
+  if (info.backward.size() + 1 != n) {
+    // The steps of firstNodeCovariance, from the last node down to node 1, each kept.
+    info.backward.assign(n - 1, NodeMatrix());
+    info.backward_ok.assign(n - 1, true);
+    info.backward[n - 2] = info.diagonal[n - 1];
+    for (std::size_t k = n - 2; k >= 1; --k) {
+      bool step_ok = info.backward_ok[k];
+      info.backward[k - 1] = schurStep(info.diagonal[k], info.backward[k], info.upper[k].transpose(), &step_ok);
+      info.backward_ok[k - 1] = step_ok;
+    }
+  }
+  if (ok != nullptr && !info.backward_ok[0]) *ok = false;
+  return inverseOf(schurStep(info.diagonal[0], info.backward[0], info.upper[0].transpose(), ok), ok);
+}
+
 void eliminateFirstNode(ChainInformation& info, bool* ok) {
   TANDEM_ASSERT(info.diagonal.size() >= 2, "eliminateFirstNode: needs two nodes");
   // The Schur complement of node 0 (marginalizeOldest's prior): H11 - H10 H00^-1 H01, b1 - H10 H00^-1 b0.
@@ -291,6 +310,10 @@ void eliminateFirstNode(ChainInformation& info, bool* ok) {
   info.diagonal.erase(info.diagonal.begin());
   info.upper.erase(info.upper.begin());
   info.gradient.erase(info.gradient.begin());
+  if (!info.backward.empty()) {  // R_1 of the old chain is the new chain's R_0: no longer kept
+    info.backward.erase(info.backward.begin());
+    info.backward_ok.erase(info.backward_ok.begin());
+  }
 }
 
 }  // namespace tandem::smoother

@@ -204,7 +204,7 @@ class Window {
     // The information of the last solve (its nodes: the newer ones not solved since add no
     // information 30 s back), less the nodes that left since (eliminateFirstNode below).
     if (info_.diagonal.size() < 2) info_ = graph_.linearize();
-    const NodeEstimate e = estimateOf(graph_.node(0), firstNodeCovariance(info_, &ok));
+    const NodeEstimate e = estimateOf(graph_.node(0), firstNodeCovarianceKeepingSweep(info_, &ok));
     // The chain's information without the node, at the same linearization: what the
     // marginalization below keeps as the next node's prior.
     eliminateFirstNode(info_, &ok);

@@ -86,5 +86,34 @@ TEST(WindowSolveEvery, EliminatingTheFirstNodeKeepsTheOtherMarginals) {
   EXPECT_LT((lastNodeCovariance(info) - before[n - 1]).norm(), 1e-12 * before[n - 1].norm());
 }
 
+// The kept backward sweep (what leaving nodes use between solves) gives the one-sweep result bit
+// for bit at every leave, its health flag included (a node not positive definite in the middle).
+TEST(WindowSolveEvery, TheKeptBackwardSweepIsTheOneSweepCovariance) {
+  for (const bool singular : {false, true}) {
+    ChainInformation info;
+    std::srand(5);
+    const std::size_t n = 7;
+    for (std::size_t k = 0; k < n; ++k) {
+      const factors::NodeMatrix A = factors::NodeMatrix::Random();
+      info.diagonal.push_back(A * A.transpose() + 30.0 * factors::NodeMatrix::Identity());
+      info.gradient.push_back(factors::NodeVector::Random());
+      if (k + 1 < n) info.upper.push_back(factors::NodeMatrix::Random());
+    }
+    if (singular) info.diagonal[4] = -factors::NodeMatrix::Identity();
+    for (std::size_t left = 0; left + 1 < n; ++left) {
+      bool ok_sweep = true, ok_kept = true;
+      const factors::NodeMatrix one_sweep = firstNodeCovariance(info, &ok_sweep);
+      const factors::NodeMatrix kept = firstNodeCovarianceKeepingSweep(info, &ok_kept);
+      EXPECT_EQ(info.backward.size() + 1, info.diagonal.size());
+      EXPECT_TRUE(kept == one_sweep) << "after " << left << " left, max difference "
+                                     << (kept - one_sweep).cwiseAbs().maxCoeff();
+      EXPECT_EQ(ok_kept, ok_sweep) << "after " << left << " left";
+      if (singular && left == 0) EXPECT_FALSE(ok_kept);
+      eliminateFirstNode(info);
+    }
+    EXPECT_TRUE(firstNodeCovarianceKeepingSweep(info) == firstNodeCovariance(info));
+  }
+}
+
 }  // namespace
 }  // namespace tandem::smoother

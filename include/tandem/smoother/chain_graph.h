@@ -110,6 +110,13 @@ struct ChainInformation {
   std::vector<factors::NodeMatrix> diagonal;  // H_kk
   std::vector<factors::NodeMatrix> upper;     // H_k,k+1
   std::vector<factors::NodeVector> gradient;  // b_k = J_k^T r
+  // firstNodeCovariance's backward sweep, kept for the nodes after the first: backward[k - 1] is
+  // R_k, node k's information with the nodes after it eliminated (R_{n-1} = H_{n-1,n-1},
+  // R_k = H_kk - H_k,k+1 R_{k+1}^-1 H_k+1,k), backward_ok[k - 1] whether those eliminations were
+  // positive definite. Empty until the first call; eliminateFirstNode drops its front (it changes
+  // only H_11, which R_1 does not read), so each leaving node costs one step, not a sweep.
+  std::vector<factors::NodeMatrix> backward;
+  std::vector<bool> backward_ok;
 };
 
 class ChainGraph {
@@ -248,6 +255,9 @@ class ChainGraph {
 std::vector<factors::NodeMatrix> chainCovariances(const ChainInformation& info, bool* ok = nullptr);
 factors::NodeMatrix lastNodeCovariance(const ChainInformation& info, bool* ok = nullptr);
 factors::NodeMatrix firstNodeCovariance(const ChainInformation& info, bool* ok = nullptr);
+// The same, its backward sweep kept in `info` (ChainInformation::backward) for the next nodes to
+// leave: bit for bit the one-sweep result.
+factors::NodeMatrix firstNodeCovarianceKeepingSweep(ChainInformation& info, bool* ok = nullptr);
 // Removes the first node from `info` by its Schur complement (the information
 // marginalizeOldest keeps, at the same linearization point).
 void eliminateFirstNode(ChainInformation& info, bool* ok = nullptr);
