@@ -108,7 +108,9 @@ TEST(WindowSolveEvery, TheKeptBackwardSweepIsTheOneSweepCovariance) {
       EXPECT_TRUE(kept == one_sweep) << "after " << left << " left, max difference "
                                      << (kept - one_sweep).cwiseAbs().maxCoeff();
       EXPECT_EQ(ok_kept, ok_sweep) << "after " << left << " left";
-      if (singular && left == 0) EXPECT_FALSE(ok_kept);
+      if (singular && left == 0) {
+        EXPECT_FALSE(ok_kept);
+      }
       eliminateFirstNode(info);
     }
     EXPECT_TRUE(firstNodeCovarianceKeepingSweep(info) == firstNodeCovariance(info));
