@@ -356,6 +356,11 @@ ceres::Solver::Summary ChainGraph::solve(int max_iterations, double function_tol
   o.logging_type = ceres::SILENT;
   o.minimizer_progress_to_stdout = false;
   o.initial_trust_region_radius = options_.initial_trust_region_radius;
+  // The window's chains (10-120 nodes): Eigen's simplicial LDL^T is cheaper than CHOLMOD's
+  // simplicial factorization and its per-solve analysis (callgrind runWindow: -2.4 % on the 1 Hz
+  // drive, -2.6 % on drive_0708; docs/smoother.md, speed).
+  if (sparse_library_ == ceres::EIGEN_SPARSE && ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE))
+    o.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
   ceres::Solver::Summary summary;
   // Health guard: Ceres CHECK-fails (aborts) on non-finite parameters, so they never reach it.
   if (const std::string bad = nonFiniteNode(); !bad.empty()) {
@@ -363,14 +368,22 @@ ceres::Solver::Summary ChainGraph::solve(int max_iterations, double function_tol
     summary.message = bad + " before the solve";
     return summary;
   }
-  double cost = 0.0;
-  problem_->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
-  if (!std::isfinite(cost)) {
-    summary.termination_type = ceres::FAILURE;
-    summary.message = "the cost is not finite at the initial values";
+  // A non-finite residual or Jacobian at the initial values is Ceres' own FAILURE before any
+  // iteration (residual_block.cc checks every evaluation; tests CeresInitialEvaluation.*): no extra
+  // evaluation of the whole problem before the solve. Finite residuals whose cost overflows
+  // Ceres reports as usable with an infinite cost: made a FAILURE here.
+  ceres::Solve(o, problem_.get(), &summary);
+  if (summary.termination_type == ceres::FAILURE && summary.iterations.empty()) {
+    // ("Residual and Jacobian evaluation failed." for a non-finite residual or Jacobian)
+    summary.message = "the solve failed at the initial values (Ceres: " + summary.message + ")";
     return summary;
   }
-  ceres::Solve(o, problem_.get(), &summary);
+  if (summary.IsSolutionUsable() && !(std::isfinite(summary.initial_cost) && std::isfinite(summary.final_cost))) {
+    summary.termination_type = ceres::FAILURE;
+    summary.message = "the cost is not finite (initial " + std::to_string(summary.initial_cost) + ", final " +
+                      std::to_string(summary.final_cost) + ")";
+    return summary;
+  }
   if (const std::string bad = nonFiniteNode(); !bad.empty()) {
     summary.termination_type = ceres::FAILURE;
     summary.message = bad + " after the solve";

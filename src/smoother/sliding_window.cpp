@@ -51,7 +51,9 @@ class Window {
         stats_(stats),
         graph_(graphOptions(options), gnss, true),
         mech_rt_(initial.nav),
-        mech_lag_(initial.nav) {}
+        mech_lag_(initial.nav) {
+    graph_.setSparseLibrary(ceres::EIGEN_SPARSE);
+  }
 
   void run(const ins::FullState& initial, const ins::StateMatrix& P0) {
     if (!ins::isFinite(initial) || !P0.allFinite()) {

@@ -3,7 +3,10 @@
 // and a failed solve each counted or reported when forced.
 #include <gtest/gtest.h>
 
+#include <ceres/ceres.h>
+
 #include <cmath>
+#include <limits>
 
 #include "smoother_support.h"
 #include "tandem/smoother/sliding_window.h"
@@ -80,7 +83,57 @@ TEST_F(WindowHealth, AFailedSolveStopsTheRunAndNamesItsNode) {
   const WindowRun r = runOn(bad, P0_, so_);
   ASSERT_FALSE(r.stats.failure.empty());
   EXPECT_NE(r.stats.failure.find("the solve at node "), std::string::npos) << r.stats.failure;
+  EXPECT_NE(r.stats.failure.find("failed at the initial values (Ceres: Residual and Jacobian evaluation failed.)"), std::string::npos) << r.stats.failure;
   EXPECT_LT(r.stats.solves, runOn(sim_, P0_, so_).stats.solves);
+}
+
+// What ChainGraph::solve relies on instead of evaluating the problem before each solve (this
+// machine's Ceres, 2.1): a non-finite residual at the initial values is a FAILURE before any
+// iteration, the parameters untouched; finite residuals whose cost overflows are not (Ceres
+// reports a usable solution with an infinite cost), so solve() checks the summary's costs.
+struct ConstantResidual final : ceres::SizedCostFunction<2, 1> {
+  explicit ConstantResidual(double value) : value(value) {}
+  bool Evaluate(double const* const* x, double* r, double** J) const override {
+    r[0] = value;
+    r[1] = x[0][0] - 1.0;
+    if (J != nullptr && J[0] != nullptr) {
+      J[0][0] = 0.0;
+      J[0][1] = 1.0;
+    }
+    return true;
+  }
+  double value;
+};
+
+ceres::Solver::Summary solveWith(double residual, double* x) {
+  ceres::Problem problem;
+  problem.AddResidualBlock(new ConstantResidual(residual), nullptr, x);
+  ceres::Solver::Options o;
+  o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  o.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(o, &problem, &summary);
+  return summary;
+}
+
+TEST(CeresInitialEvaluation, ANonFiniteResidualFailsBeforeAnyIteration) {
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    double x = 3.0;
+    const ceres::Solver::Summary s = solveWith(bad, &x);
+    EXPECT_EQ(s.termination_type, ceres::FAILURE) << bad;
+    EXPECT_TRUE(s.iterations.empty()) << bad;
+    EXPECT_EQ(x, 3.0) << bad;
+  }
+  double x = 3.0;
+  EXPECT_EQ(solveWith(0.5, &x).termination_type, ceres::CONVERGENCE);
+  EXPECT_NEAR(x, 1.0, 1e-3);
+}
+
+TEST(CeresInitialEvaluation, AnOverflowingCostIsNotAFailure) {
+  double x = 3.0;
+  const ceres::Solver::Summary s = solveWith(1e200, &x);
+  EXPECT_TRUE(s.IsSolutionUsable());
+  EXPECT_FALSE(std::isfinite(s.initial_cost));
 }
 
 }  // namespace

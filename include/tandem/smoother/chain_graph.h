@@ -172,11 +172,15 @@ class ChainGraph {
   void addInitialPrior(const ins::StateMatrix& P0);
 
   // Returns termination FAILURE (with the reason in message) instead of solving when a
-  // node or the cost is not finite, and when the solve leaves a node non-finite.
+  // node is not finite, when the initial evaluation fails (a non-finite residual), when the
+  // cost is not finite, and when the solve leaves a node non-finite.
   // model_tolerance > 0: also stops (USER_SUCCESS) after a successful step whose actual cost
   // decrease the quadratic model predicted to within model_tolerance x cost (chain_graph.cpp).
   ceres::Solver::Summary solve(int max_iterations, double function_tolerance,
                                double model_tolerance = 0.0);
+  // The sparse Cholesky of solve() (ceres SPARSE_NORMAL_CHOLESKY): SUITE_SPARSE (the batch's)
+  // or EIGEN_SPARSE (the window's; used only where this Ceres has it).
+  void setSparseLibrary(ceres::SparseLinearAlgebraLibraryType library) { sparse_library_ = library; }
   // "node k (t = ... s) is not finite" for the first such node, else empty.
   std::string nonFiniteNode() const;
   // Re-integrates the IMU factors whose start node's sensors moved beyond the thresholds.
@@ -225,6 +229,7 @@ class ChainGraph {
 
   SmootherOptions options_;
   bool cache_evaluations_ = false;
+  ceres::SparseLinearAlgebraLibraryType sparse_library_ = ceres::SUITE_SPARSE;
   const std::vector<GnssEpoch>& gnss_;
   std::unique_ptr<ceres::Problem> problem_;
   std::unique_ptr<ceres::LossFunction> loss_;
