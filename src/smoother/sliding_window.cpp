@@ -55,7 +55,9 @@ class Window {
         graph_(graphOptions(options), gnss, true),
         mech_rt_(initial.nav),
         mech_lag_(initial.nav),
-        fix_(options.window_heading_fix) {}
+        fix_(options.window_heading_fix) {
+    graph_.setSparseLibrary(ceres::EIGEN_SPARSE);
+  }
 
   void run(const ins::FullState& initial, const ins::StateMatrix& P0) {
     if (!ins::isFinite(initial) || !P0.allFinite()) {
@@ -242,7 +244,7 @@ class Window {
     // The information of the last solve (its nodes: the newer ones not solved since add no
     // information 30 s back), less the nodes that left since (eliminateFirstNode below).
     if (info_.diagonal.size() < 2) info_ = graph_.linearize();
-    const NodeEstimate e = estimateOf(graph_.node(0), firstNodeCovariance(info_, &ok));
+    const NodeEstimate e = estimateOf(graph_.node(0), firstNodeCovarianceKeepingSweep(info_, &ok));
     // The chain's information without the node, at the same linearization: what the
     // marginalization below keeps as the next node's prior.
     eliminateFirstNode(info_, &ok);

@@ -110,6 +110,13 @@ struct ChainInformation {
   std::vector<factors::NodeMatrix> diagonal;  // H_kk
   std::vector<factors::NodeMatrix> upper;     // H_k,k+1
   std::vector<factors::NodeVector> gradient;  // b_k = J_k^T r
+  // firstNodeCovariance's backward sweep, kept for the nodes after the first: backward[k - 1] is
+  // R_k, node k's information with the nodes after it eliminated (R_{n-1} = H_{n-1,n-1},
+  // R_k = H_kk - H_k,k+1 R_{k+1}^-1 H_k+1,k), backward_ok[k - 1] whether those eliminations were
+  // positive definite. Empty until the first call; eliminateFirstNode drops its front (it changes
+  // only H_11, which R_1 does not read), so each leaving node costs one step, not a sweep.
+  std::vector<factors::NodeMatrix> backward;
+  std::vector<bool> backward_ok;
 };
 
 class ChainGraph {
@@ -166,11 +173,15 @@ class ChainGraph {
   void addInitialPrior(const ins::StateMatrix& P0);
 
   // Returns termination FAILURE (with the reason in message) instead of solving when a
-  // node or the cost is not finite, and when the solve leaves a node non-finite.
+  // node is not finite, when the initial evaluation fails (a non-finite residual), when the
+  // cost is not finite, and when the solve leaves a node non-finite.
   // model_tolerance > 0: also stops (USER_SUCCESS) after a successful step whose actual cost
   // decrease the quadratic model predicted to within model_tolerance x cost (chain_graph.cpp).
   ceres::Solver::Summary solve(int max_iterations, double function_tolerance,
                                double model_tolerance = 0.0);
+  // The sparse Cholesky of solve() (ceres SPARSE_NORMAL_CHOLESKY): SUITE_SPARSE (the batch's)
+  // or EIGEN_SPARSE (the window's; used only where this Ceres has it).
+  void setSparseLibrary(ceres::SparseLinearAlgebraLibraryType library) { sparse_library_ = library; }
   // "node k (t = ... s) is not finite" for the first such node, else empty.
   std::string nonFiniteNode() const;
   // Re-integrates the IMU factors whose start node's sensors moved beyond the thresholds.
@@ -219,6 +230,7 @@ class ChainGraph {
 
   SmootherOptions options_;
   bool cache_evaluations_ = false;
+  ceres::SparseLinearAlgebraLibraryType sparse_library_ = ceres::SUITE_SPARSE;
   const std::vector<GnssEpoch>& gnss_;
   std::unique_ptr<ceres::Problem> problem_;
   std::unique_ptr<ceres::LossFunction> loss_;
@@ -249,6 +261,9 @@ class ChainGraph {
 std::vector<factors::NodeMatrix> chainCovariances(const ChainInformation& info, bool* ok = nullptr);
 factors::NodeMatrix lastNodeCovariance(const ChainInformation& info, bool* ok = nullptr);
 factors::NodeMatrix firstNodeCovariance(const ChainInformation& info, bool* ok = nullptr);
+// The same, its backward sweep kept in `info` (ChainInformation::backward) for the next nodes to
+// leave: bit for bit the one-sweep result.
+factors::NodeMatrix firstNodeCovarianceKeepingSweep(ChainInformation& info, bool* ok = nullptr);
 // Removes the first node from `info` by its Schur complement (the information
 // marginalizeOldest keeps, at the same linearization point).
 void eliminateFirstNode(ChainInformation& info, bool* ok = nullptr);
