@@ -43,6 +43,7 @@
 // tests/ekf/rts_reference.h) to round-off at every epoch (rts_equality_test).
 #include <cstdint>
 #include <functional>
+#include <deque>
 #include <vector>
 
 #include "tandem/ekf/ekf.h"
@@ -155,7 +156,7 @@ class RtsRecorder : public FilterObserver {
   std::vector<StepRun> runs_;
   std::vector<Piece> pieces_;
   std::vector<std::size_t> silent_steps_;  // log steps without an output at their end (none from runFilter)
-  std::vector<Boundary> boundaries_;
+  std::deque<Boundary> boundaries_;  // ~11 kB each: a deque, so that growing never copies them
 };
 
 }  // namespace tandem::ekf
