@@ -208,7 +208,7 @@ void RtsRecorder::replaySegment(const Boundary& b, std::size_t m, Scratch& s) co
                                 !std::binary_search(silent_steps_.begin(), silent_steps_.end(), global);
     ++offset;
     const imu::ImuSample c = compensate(raw, nominal.sensors);
-    s.transition[i] = discreteTransition(nominal.nav, c.dtheta_b / c.dt, c.dv_b / c.dt, c.dt, noise_);
+    discreteTransition(nominal.nav, c.dtheta_b / c.dt, c.dv_b / c.dt, c.dt, noise_, s.transition[i]);  // in place
     mech.update(c);
     nominal.nav = mech.state();
     propagateCovariance(s.transition[i], P);
