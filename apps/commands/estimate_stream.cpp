@@ -5,8 +5,14 @@
 namespace tandem::app {
 
 EstimateStream::EstimateStream(io::TrajectoryWriter& writer, bool threaded) : writer_(writer) {
+  if (!threaded) return;
   filling_.reserve(kChunkRows);
-  if (threaded) thread_ = std::thread([this] { drain(); });
+  spare_.reserve(queue_.size());
+  for (std::size_t k = 0; k < queue_.size(); ++k) {
+    spare_.emplace_back();
+    spare_.back().reserve(kChunkRows);
+  }
+  thread_ = std::thread([this] { drain(); });
 }
 
 EstimateStream::~EstimateStream() { finish(); }
@@ -17,31 +23,22 @@ void EstimateStream::push(const ins::FullState& state, const NavCovariance& P_na
     return;
   }
   filling_.push_back(Row{state, EstimateSpread::of(P_nav)});
-  if (filling_.size() == kChunkRows) {
-    Chunk next;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (!spare_.empty()) {
-        next = std::move(spare_.back());
-        spare_.pop_back();
-      }
-    }
-    next.clear();
-    next.reserve(kChunkRows);
-    hand(std::exchange(filling_, std::move(next)));
-  }
+  if (filling_.size() == kChunkRows) handFilling();
 }
 
-void EstimateStream::hand(Chunk&& chunk) {
+void EstimateStream::handFilling() {
   std::unique_lock<std::mutex> lock(mutex_);
-  changed_.wait(lock, [this] { return queued_.size() < kChunksInFlight; });
-  queued_.push_back(std::move(chunk));
+  changed_.wait(lock, [this] { return !spare_.empty(); });
+  queue_[(queue_head_ + queued_) % queue_.size()].swap(filling_);
+  ++queued_;
+  filling_.swap(spare_.back());  // empty, its capacity kept
+  spare_.pop_back();
   changed_.notify_all();
 }
 
 void EstimateStream::finish() {
   if (!thread_.joinable()) return;
-  if (!filling_.empty()) hand(std::exchange(filling_, Chunk{}));
+  if (!filling_.empty()) handFilling();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     closing_ = true;
@@ -57,15 +54,18 @@ void EstimateStream::writeRows(const Chunk& chunk) {
 void EstimateStream::drain() {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
-    changed_.wait(lock, [this] { return !queued_.empty() || closing_; });
-    if (queued_.empty()) return;  // closing, and everything handed over is written
-    Chunk chunk = std::move(queued_.front());
-    queued_.pop_front();
-    changed_.notify_all();  // a producer waiting for room
+    changed_.wait(lock, [this] { return queued_ > 0 || closing_; });
+    if (queued_ == 0) return;  // closing, and everything handed over is written
+    Chunk& chunk = queue_[queue_head_];
     lock.unlock();
-    writeRows(chunk);
+    writeRows(chunk);  // the producer does not touch a queued chunk
+    chunk.clear();
     lock.lock();
-    spare_.push_back(std::move(chunk));
+    spare_.emplace_back();
+    spare_.back().swap(chunk);
+    queue_head_ = (queue_head_ + 1) % queue_.size();
+    --queued_;
+    changed_.notify_all();  // a producer waiting for a spare chunk
   }
 }
 

@@ -3,9 +3,12 @@
 // full-rate CSV is a third of `tandem run -e ekf`). The rows, their order and their text are those
 // of writeEstimate called in the estimator's loop: only the thread that formats them differs.
 // On a machine with one hardware thread the rows are written in push() itself. The queue holds at most
-// kChunksInFlight chunks: push() waits when the writer falls behind.
+// kChunksInFlight chunks: push() waits when the writer falls behind. Every chunk is allocated at
+// construction and recycled: after it the stream allocates and frees nothing, so the estimator's own
+// heap layout does not depend on the writer's timing (the window's round-off depends on its data's
+// alignment: with chunks allocated as the writer lagged, two runs differed in the last digits).
 #include <condition_variable>
-#include <deque>
+#include <array>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -38,8 +41,8 @@ class EstimateStream {
   static constexpr std::size_t kChunkRows = 512;
   static constexpr std::size_t kChunksInFlight = 4;  // bounds the memory: 4 x 512 rows of ~0.3 kB
 
-  void hand(Chunk&& chunk);  // to the writer thread, waiting while kChunksInFlight are queued
-  void drain();              // the writer thread
+  void handFilling();  // the filled chunk to the writer thread, a spare one (waited for) in its place
+  void drain();        // the writer thread
   void writeRows(const Chunk& chunk);
 
   io::TrajectoryWriter& writer_;
@@ -47,8 +50,10 @@ class EstimateStream {
   Chunk filling_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::deque<Chunk> queued_;
-  std::vector<Chunk> spare_;  // written chunks, reused
+  // kChunksInFlight + 1 chunks besides filling_: queued (a ring) or written and spare.
+  std::array<Chunk, kChunksInFlight + 1> queue_;
+  std::size_t queue_head_ = 0, queued_ = 0;
+  std::vector<Chunk> spare_;  // capacity fixed at construction
   bool closing_ = false;
   std::thread thread_;
 };
