@@ -1,5 +1,6 @@
 #include "commands/estimate_stream.h"
 
+#include <exception>
 #include <utility>
 
 namespace tandem::app {
@@ -15,7 +16,12 @@ EstimateStream::EstimateStream(io::TrajectoryWriter& writer, bool threaded) : wr
   thread_ = std::thread([this] { drain(); });
 }
 
-EstimateStream::~EstimateStream() { finish(); }
+EstimateStream::~EstimateStream() {
+  try {
+    finish();
+  } catch (...) {  // an error path left without finish(): its outputs are not committed
+  }
+}
 
 void EstimateStream::push(const ins::FullState& state, const NavCovariance& P_nav) {
   if (!thread_.joinable()) {
@@ -45,6 +51,7 @@ void EstimateStream::finish() {
   }
   changed_.notify_all();
   thread_.join();
+  if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
 }
 
 void EstimateStream::writeRows(const Chunk& chunk) {
@@ -58,7 +65,15 @@ void EstimateStream::drain() {
     if (queued_ == 0) return;  // closing, and everything handed over is written
     Chunk& chunk = queue_[queue_head_];
     lock.unlock();
-    writeRows(chunk);  // the producer does not touch a queued chunk
+    if (!failure_) {
+      // An exception here (out of memory) would end the process from this thread: finish() rethrows
+      // it on the caller's instead; the rows after it are dropped (nothing is committed then).
+      try {
+        writeRows(chunk);  // the producer does not touch a queued chunk
+      } catch (...) {
+        failure_ = std::current_exception();
+      }
+    }
     chunk.clear();
     lock.lock();
     spare_.emplace_back();

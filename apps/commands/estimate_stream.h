@@ -8,6 +8,7 @@
 // heap layout does not depend on the writer's timing (the window's round-off depends on its data's
 // alignment: with chunks allocated as the writer lagged, two runs differed in the last digits).
 #include <condition_variable>
+#include <exception>
 #include <array>
 #include <mutex>
 #include <thread>
@@ -29,7 +30,8 @@ class EstimateStream {
   EstimateStream& operator=(const EstimateStream&) = delete;
 
   void push(const ins::FullState& state, const NavCovariance& P_nav);
-  // Every pushed row written to the writer (not committed); the thread joined. Idempotent.
+  // Every pushed row written to the writer (not committed); the thread joined; an exception the writer
+  // thread met is rethrown here. Idempotent.
   void finish();
 
  private:
@@ -55,6 +57,7 @@ class EstimateStream {
   std::size_t queue_head_ = 0, queued_ = 0;
   std::vector<Chunk> spare_;  // capacity fixed at construction
   bool closing_ = false;
+  std::exception_ptr failure_;  // the writer thread's, rethrown by finish()
   std::thread thread_;
 };
 
