@@ -6,9 +6,25 @@
 
 #include <filesystem>
 #include <algorithm>
+#include <cstdlib>
+#include <new>
 #include <fstream>
 #include <random>
 #include <sstream>
+
+// Allocations made by the calling thread, counted while `counting` (this test binary's own operator new).
+namespace {
+thread_local bool counting = false;
+thread_local std::size_t allocations = 0;
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (counting) ++allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace tandem::app {
 namespace {
@@ -71,6 +87,28 @@ TEST(EstimateStream, WritesTheLoopsRowsByteForByte) {
       EXPECT_GT(std::count(direct.begin(), direct.end(), '\n'), 5000);
     }
   }
+  std::filesystem::remove_all(dir);
+}
+
+// After construction the producer side allocates nothing, however far the writer lags (the window's
+// round-off depends on its heap layout: a stream allocating as the writer fell behind made two runs of
+// the same window differ).
+TEST(EstimateStream, PushAndFinishAllocateNothing) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "tandem_estimate_stream_alloc";
+  std::filesystem::create_directories(dir);
+  const std::vector<Row> input = rows(20000, 3);
+  auto w = io::TrajectoryWriter::open((dir / "rows.csv").string(), io::TrajectoryWriter::Format::kTandemCsv,
+                                      estimateColumnNames());
+  ASSERT_TRUE(w.ok());
+  {
+    EstimateStream stream(w.value(), /*threaded=*/true);
+    counting = true;
+    for (const Row& r : input) stream.push(r.state, r.P);
+    stream.finish();
+    counting = false;
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_TRUE(w.value().commit().ok());
   std::filesystem::remove_all(dir);
 }
 
