@@ -147,14 +147,13 @@ void Preintegration::step(const imu::ImuSample& raw) {
   J.middleRows<3>(kR) = (A_rr * J.middleRows<3>(kR)).eval();
   const Vec3 inv_g = (Vec3::Ones() + sensors_.segment<3>(kGyroScale)).cwiseInverse();
   const Vec3 inv_a = (Vec3::Ones() + sensors_.segment<3>(kAccelScale)).cwiseInverse();
-  const Mat3 G_bg = -(dt * inv_g).asDiagonal().toDenseMatrix();
-  const Mat3 G_sg = -(dtheta.cwiseProduct(inv_g)).asDiagonal().toDenseMatrix();
-  const Mat3 G_ba = -(dt * inv_a).asDiagonal().toDenseMatrix();
-  const Mat3 G_sa = -(dv.cwiseProduct(inv_a)).asDiagonal().toDenseMatrix();
-  const Mat3 v_bg = B_v_theta * G_bg, v_sg = B_v_theta * G_sg, v_ba = B_v_v * G_ba,
-             v_sa = B_v_v * G_sa;
-  J.block<3, 3>(kR, kGyroBias) += B_r_theta * G_bg;
-  J.block<3, 3>(kR, kGyroScale) += B_r_theta * G_sg;
+  // G's blocks are diagonal: B G is B with its columns scaled (the same numbers as the dense product).
+  const Vec3 g_bg = -(dt * inv_g), g_sg = -(dtheta.cwiseProduct(inv_g));
+  const Vec3 g_ba = -(dt * inv_a), g_sa = -(dv.cwiseProduct(inv_a));
+  const Mat3 v_bg = B_v_theta * g_bg.asDiagonal(), v_sg = B_v_theta * g_sg.asDiagonal(),
+             v_ba = B_v_v * g_ba.asDiagonal(), v_sa = B_v_v * g_sa.asDiagonal();
+  J.block<3, 3>(kR, kGyroBias) += B_r_theta * g_bg.asDiagonal();
+  J.block<3, 3>(kR, kGyroScale) += B_r_theta * g_sg.asDiagonal();
   J.block<3, 3>(kV, kGyroBias) += v_bg;
   J.block<3, 3>(kV, kGyroScale) += v_sg;
   J.block<3, 3>(kV, kAccelBias) += v_ba;
