@@ -6,9 +6,8 @@
 #include <ctime>
 #include <optional>
 
-#include "tandem/core/rotation.h"
-#include "tandem/geodesy/antenna.h"
 #include "tandem/smoother/node_schedule.h"
+#include "window_heading.h"
 
 namespace tandem::smoother {
 namespace {
@@ -121,23 +120,10 @@ class Window {
   }
 
  private:
-  // SmootherOptions::window_heading_fix: every node turned about the vertical by the difference
-  // between the fix's yaw and the newest node's (q_n_b <- R_z q_n_b, v_n <- R_z v_n, each IMU
-  // position moved so that its antenna stays where it was: the GNSS saw the antenna), and the
-  // initial prior re-centred on the first node's turned values with its open yaw std.
+  // SmootherOptions::window_heading_fix: every node turned to the fix's heading (window_heading.h).
   void turnToHeading() {
-    const double yaw_now = eulerFromQuat(graph_.node(graph_.size() - 1).state().nav.q_n_b).z();
-    const Eigen::Quaterniond R_z = quatExp(Eigen::Vector3d(0.0, 0.0, wrapPi(fix_->yaw - yaw_now)));
-    const Eigen::Vector3d& lever = options_.p_b_a_b;
-    for (std::size_t k = 0; k < graph_.size(); ++k) {
-      ins::FullState s = graph_.node(k).state();
-      const Eigen::Vector3d p_antenna = geodesy::antennaPositionLlh(s.nav.p_llh, s.nav.q_n_b.toRotationMatrix(), lever);
-      s.nav.q_n_b = (R_z * s.nav.q_n_b).normalized();
-      s.nav.v_eb_n = R_z * s.nav.v_eb_n;
-      s.nav.p_llh = geodesy::imuPositionFromAntennaLlh(p_antenna, s.nav.q_n_b.toRotationMatrix(), lever);
-      graph_.node(k).setState(s);
-    }
-    graph_.addInitialPrior(P0_);
+    detail::turnAboutVertical(graph_, fix_->yaw, options_.p_b_a_b);
+    graph_.addInitialPrior(P0_);  // re-centred on the turned first node, its yaw std still open
     fix_.reset();
     just_turned_ = true;
   }
@@ -299,14 +285,6 @@ class Window {
   bool just_turned_ = false;
 };
 
-// The rows of `sink` from `t0` on (SmootherOptions::window_heading_fix: none before the heading).
-OutputSink from(const OutputSink& sink, std::optional<Timestamp> t0) {
-  if (!t0) return sink;
-  return [&sink, t = *t0](const ins::FullState& s, const ins::StateMatrix& P) {
-    if (s.nav.t >= t) sink(s, P);
-  };
-}
-
 }  // namespace
 
 WindowStats runWindow(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
@@ -325,7 +303,8 @@ WindowStats runWindow(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss
   }
   std::optional<Timestamp> first_row;
   if (options.window_heading_fix) first_row = options.window_heading_fix->t;
-  const OutputSink lagged_rows = from(lagged, first_row), realtime_rows = from(realtime, first_row);
+  const OutputSink lagged_rows = detail::rowsFrom(lagged, first_row);
+  const OutputSink realtime_rows = detail::rowsFrom(realtime, first_row);
   Window window(sched, gnss, initial, options, lagged_rows, realtime_rows, stats);
   window.run(initial, P0);
   stats.total_s = cpuNow() - c0;
