@@ -73,12 +73,13 @@ RtsRecorder::RtsRecorder(const Ekf& ekf, const imu::ImuNoise& noise, bool feedba
 }
 
 void RtsRecorder::addBoundary(const Ekf& ekf, bool update) {
-  Boundary b;
+  Boundary& b = boundaries_.emplace_back();  // filled in place: ~11 kB not copied
   b.update = update;
   b.step_index = steps_;
   b.run = runs_.empty() ? 0 : runs_.size() - 1;
   b.offset = runs_.empty() ? 0 : runs_.back().count;
-  b.phi = phi_segment_;
+  b.phi.nav_t = open_nav_t_[open_current_];
+  b.phi.lambda = open_lambda_;
   if (update) {
     b.P_prior = P_before_update_;
     b.x_prior = x_before_update_;
@@ -93,8 +94,8 @@ void RtsRecorder::addBoundary(const Ekf& ekf, bool update) {
   }
   b.nominal_post = ekf.nominal();
   b.mech = ekf.mechanization();
-  boundaries_.push_back(std::move(b));
-  phi_segment_ = TransitionProduct{};
+  open_nav_t_[open_current_].setIdentity();
+  open_lambda_.setOnes();
   steps_in_segment_ = 0;
 }
 
@@ -123,11 +124,13 @@ void RtsRecorder::onPropagate(const Ekf& ekf, const imu::ImuSample& raw_step) {
   addStep(raw_step);
   // Phi(e, b) <- Phi_j Phi(e, b): [nn ns] <- phi_nn [nn ns] + [0, phi_ns diag(lambda)], transposed.
   const Transition& tr = ekf.lastTransition();
-  TransitionProduct& p = phi_segment_;
-  const FactorNavRows before = p.nav_t;
-  timesPhiNnTranspose(tr, before, p.nav_t);
-  p.nav_t.middleRows<kSensorDim>(kNavDim) += p.lambda.asDiagonal() * tr.phi_ns.transpose();
-  p.lambda = tr.lambda.cwiseProduct(p.lambda);
+  // The product goes from one buffer to the other (no copy per step).
+  const FactorNavRows& before = open_nav_t_[open_current_];
+  FactorNavRows& after = open_nav_t_[1 - open_current_];
+  timesPhiNnTranspose(tr, before, after);
+  after.middleRows<kSensorDim>(kNavDim) += open_lambda_.asDiagonal() * tr.phi_ns.transpose();
+  open_lambda_ = tr.lambda.cwiseProduct(open_lambda_);
+  open_current_ = 1 - open_current_;
   if (++steps_in_segment_ >= kCheckpointSteps) addBoundary(ekf, false);
 }
 

@@ -41,6 +41,7 @@
 //     (<= 3.6 MB).
 // Agrees with the per-step RTS form (the previous implementation, kept in
 // tests/ekf/rts_reference.h) to round-off at every epoch (rts_equality_test).
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <deque>
@@ -150,7 +151,10 @@ class RtsRecorder : public FilterObserver {
   bool last_output_seen_ = true;      // the last step had its output
   std::size_t steps_ = 0;
   std::size_t steps_in_segment_ = 0;
-  TransitionProduct phi_segment_;     // of the open segment
+  // The open segment's product (TransitionProduct), in two buffers used in turn.
+  std::array<FactorNavRows, 2> open_nav_t_ = {FactorNavRows::Identity(), FactorNavRows::Identity()};
+  int open_current_ = 0;
+  Eigen::Matrix<double, kSensorDim, 1> open_lambda_ = Eigen::Matrix<double, kSensorDim, 1>::Ones();
   StateMatrix P_before_update_;       // the prior at the last onBeforeUpdate
   StateVector x_before_update_;
   std::vector<StepRun> runs_;
