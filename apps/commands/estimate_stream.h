@@ -2,14 +2,14 @@
 // Formats and writes estimator rows on a second thread while the estimator runs (issue 14: the
 // full-rate CSV is a third of `tandem run -e ekf`). The rows, their order and their text are those
 // of writeEstimate called in the estimator's loop: only the thread that formats them differs.
-// On a machine with one hardware thread the rows are written in push() itself. The queue holds at most
-// kChunksInFlight chunks: push() waits when the writer falls behind. Every chunk is allocated at
+// On a machine with one hardware thread the rows are written in push() itself. At most
+// kChunksInFlight + 1 chunks wait or are being written: push() waits when the writer falls behind. Every chunk is allocated at
 // construction and recycled: after it the stream allocates and frees nothing, so the estimator's own
 // heap layout does not depend on the writer's timing (the window's round-off depends on its data's
 // alignment: with chunks allocated as the writer lagged, two runs differed in the last digits).
+#include <array>
 #include <condition_variable>
 #include <exception>
-#include <array>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -41,7 +41,7 @@ class EstimateStream {
   };
   using Chunk = std::vector<Row>;
   static constexpr std::size_t kChunkRows = 512;
-  static constexpr std::size_t kChunksInFlight = 4;  // bounds the memory: 4 x 512 rows of ~0.3 kB
+  static constexpr std::size_t kChunksInFlight = 4;  // bounds the memory: (4 + 2) x 512 rows of ~0.3 kB
 
   void handFilling();  // the filled chunk to the writer thread, a spare one (waited for) in its place
   void drain();        // the writer thread

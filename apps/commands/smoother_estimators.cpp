@@ -226,6 +226,7 @@ Status runSmootherEstimators(const config::RunConfig& config, const RunInputs& i
     {
       EstimateStream rows(w.value());
       smoother::emitBatchOutput(r, csvSink(rows));
+      rows.finish();  // before the commit below: a writer thread's failure is thrown here
     }
     const bool calibration_files = r.calibration && !outputs.calibration_path.empty();
     if (calibration_files) {

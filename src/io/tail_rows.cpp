@@ -1,58 +1,38 @@
 // TailRows (text_reader.h): a file's last fast rows parsed on a second thread.
-#include <cstdio>
-#include <cstring>
-#include <thread>
+#include <algorithm>
+#include <utility>
 
 #include "text_reader.h"
 
 namespace tandem::io::detail {
 
-struct TailRows::Thread {
-  std::thread thread;
-};
-
 TailRows::TailRows(const std::string& path, std::size_t size_bytes, std::size_t count, std::size_t max_bytes)
-    : count_(count), split_(size_bytes - std::min(size_bytes / 2, max_bytes)) {
-  // The first line starting after the split, found here so that the caller can compare offsets at once.
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) return;
-  char block[1 << 16];
-  std::size_t offset = split_;
-  bool found = false;
-  if (split_ > 0 && std::fseek(file, static_cast<long>(split_), SEEK_SET) == 0) {
-    while (!found) {
-      const std::size_t n = std::fread(block, 1, sizeof block, file);
-      if (n == 0) break;
-      if (const void* newline = std::memchr(block, '\n', n)) {
-        offset += static_cast<std::size_t>(static_cast<const char*>(newline) - block) + 1;
-        found = true;
-      } else {
-        offset += n;
-      }
-    }
-  }
-  std::fclose(file);
-  if (!found || offset >= size_bytes) return;
-  start_ = offset;
-  thread_ = std::make_unique<Thread>();
-  thread_->thread = std::thread([this, path] { run(path); });
+    : count_(count) {
+  const std::size_t split = size_bytes - std::min(size_bytes / 2, max_bytes);
+  if (split == 0) return;
+  // The first line starting after the split, found here so that the caller can compare offsets at once;
+  // the thread reads on from there with the same reader.
+  Result<LineReader> opened = LineReader::open(path);
+  if (!opened || !opened.value().seek(split, 0)) return;
+  std::string_view cut;
+  if (!opened.value().next(cut)) return;  // the line the split falls in
+  start_ = opened.value().consumedOffset();
+  if (start_ >= size_bytes) return;
+  reader_.emplace(std::move(opened).value());
+  thread_ = std::thread([this] { run(); });
 }
 
 TailRows::~TailRows() {
-  if (thread_ && thread_->thread.joinable()) thread_->thread.join();
+  if (thread_.joinable()) thread_.join();
 }
 
 bool TailRows::wait() {
-  if (!thread_) return false;
-  if (thread_->thread.joinable()) thread_->thread.join();
-  return ok_;
+  if (thread_.joinable()) thread_.join();
+  return ok_;  // false also when no thread started
 }
 
-void TailRows::run(const std::string& path) {
-  Result<LineReader> opened = LineReader::open(path);
-  if (!opened) return;
-  LineReader& reader = opened.value();
-  if (!reader.seek(start_, 0)) return;
+void TailRows::run() {
+  LineReader& reader = *reader_;
   t_ns_.reserve((reader.sizeBytes() - start_) / 48);
   values_.reserve(t_ns_.capacity() * count_);
   std::string_view line;

@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "tandem/core/result.h"
@@ -211,7 +212,7 @@ class TailRows {
   TailRows& operator=(const TailRows&) = delete;
 
   std::size_t startOffset() const { return start_; }  // known at construction
-  // Waits for the thread. False when it could not read (the caller reads on by itself).
+  // Waits for the thread. False when it could not read or never started (the caller reads on by itself).
   bool wait();
   std::size_t rows() const { return t_ns_.size(); }
   std::size_t stopOffset() const { return stop_; }
@@ -219,15 +220,14 @@ class TailRows {
   const double* values(std::size_t row) const { return values_.data() + row * count_; }
 
  private:
-  void run(const std::string& path);
+  void run();
   std::size_t count_;
-  std::size_t split_;
   std::size_t start_ = 0, stop_ = 0;
   bool ok_ = false;
   std::vector<std::int64_t> t_ns_;
   std::vector<double> values_;
-  struct Thread;
-  std::unique_ptr<Thread> thread_;
+  std::optional<LineReader> reader_;  // positioned at start_; the thread's once it runs
+  std::thread thread_;
 };
 
 // Gap notes listed individually before a summary note takes over.

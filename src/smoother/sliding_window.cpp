@@ -99,7 +99,9 @@ class Window {
           graph_.updateNewest(P_pred, &P_updated)) {
         newest_ = estimateOf(graph_.node(graph_.size() - 1), P_updated);
       } else {
-        solveNewest();
+        // The first solve after the turn moves every held node: to convergence, as the batch, before
+        // the nodes start leaving with that linearization.
+        solveNewest(turned);
         if (!stats_.failure.empty()) return;
       }
       if (sched_.intervals[k - 1].output_at_end.back()) realtime_(newest_.state, newest_.P);
@@ -125,7 +127,6 @@ class Window {
     detail::turnAboutVertical(graph_, fix_->yaw, options_.p_b_a_b);
     graph_.addInitialPrior(P0_);  // re-centred on the turned first node, its yaw std still open
     fix_.reset();
-    just_turned_ = true;
   }
 
   void emitRealtime(const NavState& s, const NodeEstimate& from) {
@@ -162,14 +163,10 @@ class Window {
         (g.position_rejected || g.velocity_rejected) ? consecutive_rejections_ + 1 : 0;
   }
 
-  void solveNewest() {
+  void solveNewest(bool to_convergence = false) {
     const double t0 = cpuNow();
     int iterations = 0;
-    const auto solve = [&]() {
-      // The first solve after the turn (turnToHeading) moves every held node: to convergence, as
-      // the batch, before the nodes start leaving with that linearization.
-      const int max_iterations = just_turned_ ? std::max(options_.max_iterations, options_.window_max_iterations)
-                                              : options_.window_max_iterations;
+    const auto solve = [&](int max_iterations) {
       const ceres::Solver::Summary s =
           graph_.solve(max_iterations, options_.window_function_tolerance,
                        options_.window_model_stop ? options_.window_function_tolerance : 0.0);
@@ -186,8 +183,8 @@ class Window {
                          (s.IsSolutionUsable() ? "its cost is not finite" : s.message);
       }
     };
-    solve();
-    just_turned_ = false;
+    solve(to_convergence ? std::max(options_.max_iterations, options_.window_max_iterations)
+                         : options_.window_max_iterations);
     if (!stats_.failure.empty()) return;
     // The GNSS of every node added since the last solve.
     const OutlierCounts c =
@@ -198,7 +195,7 @@ class Window {
     stats_.reintegrated += re;
     if (re > 0 ||
         c.position_dropped + c.position_reweighted + c.velocity_dropped + c.velocity_reweighted > 0)
-      solve();
+      solve(options_.window_max_iterations);
     if (!stats_.failure.empty()) return;
     const double dt = cpuNow() - t0;
     stats_.solve_s += dt;
@@ -282,7 +279,6 @@ class Window {
   std::size_t first_index_ = 0;  // schedule index of the window's oldest node
   std::optional<SmootherOptions::HeadingFix> fix_;  // pending: the nodes are held and not yet turned
   ins::StateMatrix P0_;
-  bool just_turned_ = false;
 };
 
 }  // namespace
