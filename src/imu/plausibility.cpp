@@ -5,12 +5,15 @@
 #include <cstdio>
 #include <utility>
 
+#include "tandem/core/huge_pages.h"
+
 namespace tandem::imu {
 namespace {
 
 constexpr double kStandardGravity = 9.80665;  // [m/s^2], only to name the unit in messages
 
-double percentile(std::vector<double> v, double q) {
+// The q-quantile of v (reordered in place).
+double percentile(std::vector<double>& v, double q) {
   if (v.empty()) return 0.0;
   const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1)));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
@@ -41,26 +44,32 @@ std::string forceCause(double median_force, double dt) {
 PlausibilityReport checkPlausibility(const ImuLog& log, double nominal_rate_hz, const std::string& what) {
   PlausibilityReport r;
   if (log.empty()) return r;
-  std::vector<double> force, rate, dt;
-  force.reserve(log.size());
-  rate.reserve(log.size());
-  dt.reserve(log.size());
   std::size_t gyro_over = 0, accel_over = 0;
   long first_gyro_over = -1, first_accel_over = -1;
+  // One buffer for the three statistics in turn (each a pass over the log): a third of the page faults.
+  std::vector<double> values;
+  values.reserve(log.size());
+  adviseHugePages(values);
   for (std::size_t k = 0; k < log.size(); ++k) {
     const ImuSample& s = log[k];
     if (!(s.dt > 0.0)) continue;
     const double w = s.dtheta_b.norm() / s.dt;
     const double f = s.dv_b.norm() / s.dt;
-    rate.push_back(w);
-    force.push_back(f);
-    if (k > 0) dt.push_back(s.dt);
+    values.push_back(f);
     if (w > kMaxGyroFullScale && gyro_over++ == 0) first_gyro_over = static_cast<long>(k);
     if (f > kMaxAccelFullScale && accel_over++ == 0) first_accel_over = static_cast<long>(k);
   }
-  r.median_force = percentile(std::move(force), 0.5);  // each vector's last use: no copy
-  r.p99_rate = percentile(std::move(rate), 0.99);
-  r.median_dt = percentile(std::move(dt), 0.5);
+  r.median_force = percentile(values, 0.5);
+  values.clear();
+  for (const ImuSample& s : log) {
+    if (s.dt > 0.0) values.push_back(s.dtheta_b.norm() / s.dt);
+  }
+  r.p99_rate = percentile(values, 0.99);
+  values.clear();
+  for (std::size_t k = 1; k < log.size(); ++k) {
+    if (log[k].dt > 0.0) values.push_back(log[k].dt);
+  }
+  r.median_dt = percentile(values, 0.5);
   const double nominal_dt = nominal_rate_hz > 0.0 ? 1.0 / nominal_rate_hz : 0.0;
   const double period = r.median_dt > 0.0 ? r.median_dt : nominal_dt;
   if (!(r.median_force >= kMinMedianForce && r.median_force <= kMaxMedianForce)) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <thread>
 
+#include "tandem/core/huge_pages.h"
 #include "tandem/imu/plausibility.h"
 #include "text_reader.h"
 #include "tandem/io/text_writer.h"
@@ -92,6 +93,7 @@ Result<imu::ImuLog> readImuIncrements(const std::string& path, double nominal_ra
 
   imu::ImuLog log;
   log.reserve(reader.sizeBytes() / 64);
+  adviseHugePages(log);
   detail::TimeSequenceChecker times(reader, nominal_rate_hz, rep);
   const double first_dt = 1.0 / nominal_rate_hz;
   // One row's checks and sample, for both the fast and the general parse.

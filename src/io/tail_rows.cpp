@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "tandem/core/huge_pages.h"
 #include "text_reader.h"
 
 namespace tandem::io::detail {
@@ -35,6 +36,8 @@ void TailRows::run() {
   LineReader& reader = *reader_;
   t_ns_.reserve((reader.sizeBytes() - start_) / 48);
   values_.reserve(t_ns_.capacity() * count_);
+  adviseHugePages(t_ns_);
+  adviseHugePages(values_);
   std::string_view line;
   std::int64_t t_ns = 0;
   std::vector<double> row(count_);

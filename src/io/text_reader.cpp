@@ -13,7 +13,7 @@ namespace tandem::io::detail {
 
 namespace {
 
-constexpr std::size_t kBlockBytes = 1 << 20;
+constexpr std::size_t kBlockBytes = 1 << 18;
 constexpr std::size_t kMinBlockBytes = 1 << 12;
 constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
 
@@ -30,7 +30,7 @@ Result<LineReader> LineReader::open(const std::string& path) {
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   reader.size_bytes_ = ec ? 0 : static_cast<std::size_t>(size);
-  // A small file gets a block of its size, not 1 MiB to zero (refill() grows it if needed).
+  // A small file gets a block of its size, not 256 KiB to zero (refill() grows it if needed).
   reader.buffer_.resize(ec || size >= kBlockBytes ? kBlockBytes
                                                   : std::max(kMinBlockBytes, static_cast<std::size_t>(size) + 1));
   return reader;

@@ -22,7 +22,7 @@
 
 namespace tandem::io::detail {
 
-// A text file read in 1 MiB blocks and iterated line by line (1-based line
+// A text file read in 256 KiB blocks and iterated line by line (1-based line
 // numbers). A returned line stays valid until the next call to next().
 // (Blocks, not the whole file: a 100 MB log would otherwise cost a 100 MB
 // allocation whose page faults take longer than the parsing.)
