@@ -7,23 +7,35 @@
 
 namespace tandem::geodesy {
 
-Radii radiiOfCurvature(double lat) {
-  const double s = std::sin(lat);
+LatitudeTrig LatitudeTrig::of(double lat) {
+  return LatitudeTrig{std::sin(lat), std::cos(lat)};  // one sincos: the same values as sin and cos
+}
+
+Radii radiiOfCurvature(const LatitudeTrig& trig) {
+  const double s = trig.sin;
   const double w_sq = 1.0 - kWgs84E2 * s * s;
   const double w = std::sqrt(w_sq);
   return Radii{kWgs84A * (1.0 - kWgs84E2) / (w_sq * w), kWgs84A / w};
 }
 
-Eigen::Vector3d earthRateNed(double lat) {
-  return Eigen::Vector3d(kEarthRate * std::cos(lat), 0.0, -kEarthRate * std::sin(lat));
+Radii radiiOfCurvature(double lat) { return radiiOfCurvature(LatitudeTrig{std::sin(lat), 0.0}); }
+
+Eigen::Vector3d earthRateNed(const LatitudeTrig& trig) {
+  return Eigen::Vector3d(kEarthRate * trig.cos, 0.0, -kEarthRate * trig.sin);
+}
+
+Eigen::Vector3d earthRateNed(double lat) { return earthRateNed(LatitudeTrig::of(lat)); }
+
+Eigen::Vector3d transportRateNed(const Eigen::Vector3d& p_llh, const Eigen::Vector3d& v_eb_n, const Radii& r) {
+  const double rn_h = r.prime_vertical + p_llh.z();
+  const double rm_h = r.meridian + p_llh.z();
+  // std::tan, not sin/cos: they differ in the last bit (a third of all latitudes).
+  return Eigen::Vector3d(v_eb_n.y() / rn_h, -v_eb_n.x() / rm_h,
+                         -v_eb_n.y() * std::tan(p_llh.x()) / rn_h);
 }
 
 Eigen::Vector3d transportRateNed(const Eigen::Vector3d& p_llh, const Eigen::Vector3d& v_eb_n) {
-  const Radii r = radiiOfCurvature(p_llh.x());
-  const double rn_h = r.prime_vertical + p_llh.z();
-  const double rm_h = r.meridian + p_llh.z();
-  return Eigen::Vector3d(v_eb_n.y() / rn_h, -v_eb_n.x() / rm_h,
-                         -v_eb_n.y() * std::tan(p_llh.x()) / rn_h);
+  return transportRateNed(p_llh, v_eb_n, radiiOfCurvature(p_llh.x()));
 }
 
 Eigen::Vector3d llhToEcef(const Eigen::Vector3d& p_llh) {
@@ -49,10 +61,13 @@ Eigen::Matrix3d rotationEcefFromNed(double lat, double lon) {
   return R_e_n;
 }
 
+Eigen::Vector3d llhPerNed(const Eigen::Vector3d& p_llh, const LatitudeTrig& trig, const Radii& r) {
+  return Eigen::Vector3d(1.0 / (r.meridian + p_llh.z()), 1.0 / ((r.prime_vertical + p_llh.z()) * trig.cos), -1.0);
+}
+
 Eigen::Vector3d llhPerNed(const Eigen::Vector3d& p_llh) {
-  const Radii r = radiiOfCurvature(p_llh.x());
-  return Eigen::Vector3d(1.0 / (r.meridian + p_llh.z()),
-                         1.0 / ((r.prime_vertical + p_llh.z()) * std::cos(p_llh.x())), -1.0);
+  const LatitudeTrig trig = LatitudeTrig::of(p_llh.x());
+  return llhPerNed(p_llh, trig, radiiOfCurvature(trig));
 }
 
 Eigen::Vector3d llhPlusNed(const Eigen::Vector3d& p_llh, const Eigen::Vector3d& dr_n) {

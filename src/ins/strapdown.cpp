@@ -38,12 +38,17 @@ void Strapdown::update(const imu::ImuSample& sample) {
   const Eigen::Vector3d p0 = state_.p_llh;
   const Eigen::Vector3d v0 = state_.v_eb_n;
 
-  // 1. Midpoint by linear extrapolation of the last velocity change.
+  // 1. Midpoint by linear extrapolation of the last velocity change. The latitude functions at p0,
+  // p_mid and lat_mid (below) are computed once each (geodesy::LatitudeTrig: the same numbers).
   Eigen::Vector3d v_mid = v0;
   if (has_prev_ && dt_prev_ > 0.0) v_mid += 0.5 * (dt / dt_prev_) * (v0 - v_prev_n_);
-  const Eigen::Vector3d p_mid = geodesy::llhPlusNed(p0, 0.25 * dt * (v0 + v_mid));
-  const Eigen::Vector3d w_ie_n = geodesy::earthRateNed(p_mid.x());
-  const Eigen::Vector3d w_en_n = geodesy::transportRateNed(p_mid, v_mid);
+  const geodesy::LatitudeTrig trig0 = geodesy::LatitudeTrig::of(p0.x());
+  const Eigen::Vector3d p_mid =
+      p0 + geodesy::llhPerNed(p0, trig0, geodesy::radiiOfCurvature(trig0)).cwiseProduct(0.25 * dt * (v0 + v_mid));
+  const geodesy::LatitudeTrig trig_mid = geodesy::LatitudeTrig::of(p_mid.x());
+  const geodesy::Radii r_mid = geodesy::radiiOfCurvature(trig_mid);
+  const Eigen::Vector3d w_ie_n = geodesy::earthRateNed(trig_mid);
+  const Eigen::Vector3d w_en_n = geodesy::transportRateNed(p_mid, v_mid, r_mid);
   const Eigen::Vector3d zeta = (w_ie_n + w_en_n) * dt;
   const Eigen::Vector3d g_n = gravity_.gravityNed(p_mid.x(), p_mid.z());
 
@@ -57,12 +62,11 @@ void Strapdown::update(const imu::ImuSample& sample) {
   // 3. Position: trapezoidal velocity with the radii at the midpoint.
   const double h1 = p0.z() - 0.5 * (v0.z() + v1.z()) * dt;
   const double h_mid = 0.5 * (p0.z() + h1);
-  const geodesy::Radii r_mid = geodesy::radiiOfCurvature(p_mid.x());
   const double lat1 = p0.x() + 0.5 * (v0.x() + v1.x()) * dt / (r_mid.meridian + h_mid);
   const double lat_mid = 0.5 * (p0.x() + lat1);
-  const geodesy::Radii r_lat = geodesy::radiiOfCurvature(lat_mid);
-  const double lon1 =
-      p0.y() + 0.5 * (v0.y() + v1.y()) * dt / ((r_lat.prime_vertical + h_mid) * std::cos(lat_mid));
+  const geodesy::LatitudeTrig trig_lat = geodesy::LatitudeTrig::of(lat_mid);
+  const geodesy::Radii r_lat = geodesy::radiiOfCurvature(trig_lat);
+  const double lon1 = p0.y() + 0.5 * (v0.y() + v1.y()) * dt / ((r_lat.prime_vertical + h_mid) * trig_lat.cos);
 
   // 4. Attitude: body rotation with two-sample coning, then the n-frame rotation.
   Eigen::Vector3d phi = dtheta;

@@ -3,6 +3,9 @@
 #include <GeographicLib/Geocentric.hpp>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "tandem/core/rotation.h"
 #include "tandem/core/units.h"
 
@@ -99,6 +102,26 @@ TEST(SmallOffsets, CurvilinearMapIsFirstOrderExactAndInvertible) {
     const double err = (nedFromLlhExact(p, q) - dr).norm();
     const double bound = 2.0 * dr.squaredNorm() / 6.3e6 * (1.0 + std::abs(std::tan(p.x())));
     EXPECT_LT(err, bound) << "lat " << lat_deg;
+  }
+}
+
+// The overloads that take sin L, cos L and the radii give exactly the latitude forms' numbers (the
+// mechanization's output must not move when it shares them), over latitudes up to +-89.9 deg.
+TEST(Earth, SharedLatitudeFunctionsGiveTheSameNumbers) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> lat_deg(-89.9, 89.9), h(-400.0, 9000.0), v(-300.0, 300.0);
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector3d p(degToRad(lat_deg(rng)), 2.0, h(rng));
+    const Eigen::Vector3d vel(v(rng), v(rng), v(rng));
+    const LatitudeTrig trig = LatitudeTrig::of(p.x());
+    EXPECT_EQ(trig.sin, std::sin(p.x()));
+    EXPECT_EQ(trig.cos, std::cos(p.x()));
+    const Radii a = radiiOfCurvature(p.x()), b = radiiOfCurvature(trig);
+    ASSERT_EQ(a.meridian, b.meridian);
+    ASSERT_EQ(a.prime_vertical, b.prime_vertical);
+    ASSERT_EQ(earthRateNed(p.x()), earthRateNed(trig));
+    ASSERT_EQ(transportRateNed(p, vel), transportRateNed(p, vel, b));
+    ASSERT_EQ(llhPerNed(p), llhPerNed(p, trig, b));
   }
 }
 

@@ -21,15 +21,28 @@ struct Radii {
   double prime_vertical;  // R_N (east-west curvature) [m]
 };
 
+// sin L and cos L, for the functions below that take them: a caller needing several of them at one
+// latitude (the mechanization: three latitudes, five functions per IMU step) computes them once. Each
+// overload gives the same numbers as its latitude form.
+struct LatitudeTrig {
+  double sin;
+  double cos;
+  static LatitudeTrig of(double lat);
+};
+
 // Groves eq. 2.105 (R_N meridian) and 2.106 (R_E transverse).
 Radii radiiOfCurvature(double lat);
+Radii radiiOfCurvature(const LatitudeTrig& trig);
 
 // omega_ie^n = omega_ie [cos L, 0, -sin L] (Groves eq. 2.123).
 Eigen::Vector3d earthRateNed(double lat);
+Eigen::Vector3d earthRateNed(const LatitudeTrig& trig);
 
 // Transport rate omega_en^n = [vE/(R_N+h), -vN/(R_M+h), -vE tan L/(R_N+h)]
 // (Groves eq. 5.44). Singular at the poles (|lat| = 90 deg).
 Eigen::Vector3d transportRateNed(const Eigen::Vector3d& p_llh, const Eigen::Vector3d& v_eb_n);
+// The same with the radii at p_llh's latitude given.
+Eigen::Vector3d transportRateNed(const Eigen::Vector3d& p_llh, const Eigen::Vector3d& v_eb_n, const Radii& r);
 
 // Geodetic <-> ECEF (GeographicLib::Geocentric, exact).
 Eigen::Vector3d llhToEcef(const Eigen::Vector3d& p_llh);
@@ -47,5 +60,7 @@ Eigen::Vector3d nedFromLlhExact(const Eigen::Vector3d& p_llh_ref, const Eigen::V
 
 // Diagonal of the map dr_n -> d(lat, lon, h): [1/(R_M+h), 1/((R_N+h) cos L), -1].
 Eigen::Vector3d llhPerNed(const Eigen::Vector3d& p_llh);
+// The same with p_llh's latitude functions and radii given.
+Eigen::Vector3d llhPerNed(const Eigen::Vector3d& p_llh, const LatitudeTrig& trig, const Radii& r);
 
 }  // namespace tandem::geodesy
