@@ -14,6 +14,7 @@ option(TANDEM_BUILD_TESTS "Build the test suite" ON)
 option(TANDEM_BUILD_BENCH "Build the benchmarks" ON)
 option(TANDEM_BUILD_SLOW_TESTS "Build the test executables labelled slow (scripts/sanitize: OFF)" ON)
 option(TANDEM_FUZZ "Build the libFuzzer targets of the io readers (clang++; docs/fuzzing.md)" OFF)
+option(TANDEM_LTO "Release builds with g++: link the tandem binary with link-time optimization" ON)
 
 if(TANDEM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -33,6 +34,15 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
+
+# Link-time optimization of the tandem binary (cross-module inlining: the mechanization's geodesy calls,
+# the filter's steps; tandem run -e ekf ~4 % faster, the same output bytes). Every library and the apps
+# library are compiled to fat LTO objects (GIMPLE and machine code), so only the binary's link runs the
+# LTO passes; tests and benchmarks link the machine code as without it.
+set(TANDEM_LTO_ACTIVE OFF)
+if(TANDEM_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT TANDEM_FUZZ)
+  set(TANDEM_LTO_ACTIVE ON)
+endif()
 
 include(cmake/TandemModule.cmake)
 

@@ -7,6 +7,14 @@ function(tandem_module name)
   target_include_directories(tandem_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)
   target_link_libraries(tandem_${name} PUBLIC ${ARG_DEPS})
   target_compile_options(tandem_${name} PRIVATE -Wall -Wextra -Wpedantic)
+  tandem_fat_lto(tandem_${name})
+endfunction()
+
+# With TANDEM_LTO_ACTIVE (CMakeLists.txt): compiles the target to fat LTO objects.
+function(tandem_fat_lto target)
+  if(TANDEM_LTO_ACTIVE)
+    target_compile_options(${target} PRIVATE -flto=auto -ffat-lto-objects)
+  endif()
 endfunction()
 
 # tandem_test(NAME SOURCES ... DEPS ... [LABELS ...]): a GoogleTest executable
