@@ -153,7 +153,10 @@ void RtsRecorder::onOutput(const Ekf& /*ekf*/) {
 // the segments' transition products; converted at each update (rts.h).
 std::vector<RtsRecorder::SegmentEnd> RtsRecorder::adjointsAtBoundaries(std::size_t* failed_nodes) const {
   const std::size_t n = boundaries_.size();
-  std::vector<SegmentEnd> ends(n);
+  std::vector<SegmentEnd> ends;
+  ends.reserve(n);
+  adviseHugePages(ends);  // ~4.5 kB each, written once
+  ends.resize(n);
   Adjoint a;  // zero at the end of the run: the smoothed estimate is the filter's there
   for (std::size_t k = n; k-- > 0;) {
     ends[k].adjoint = a;

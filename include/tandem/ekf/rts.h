@@ -44,9 +44,9 @@
 #include <array>
 #include <cstdint>
 #include <functional>
-#include <deque>
 #include <vector>
 
+#include "tandem/core/chunked_store.h"
 #include "tandem/ekf/ekf.h"
 #include "tandem/ekf/filter_run.h"
 #include "tandem/ekf/process_model.h"
@@ -160,7 +160,7 @@ class RtsRecorder : public FilterObserver {
   std::vector<StepRun> runs_;
   std::vector<Piece> pieces_;
   std::vector<std::size_t> silent_steps_;  // log steps without an output at their end (none from runFilter)
-  std::deque<Boundary> boundaries_;  // ~11 kB each: a deque, so that growing never copies them
+  ChunkedStore<Boundary, 512> boundaries_;  // ~11 kB each: growing never copies them (5.6 MB chunks)
 };
 
 }  // namespace tandem::ekf
