@@ -3,6 +3,8 @@
 #include <ceres/covariance.h>
 
 #include <chrono>
+#include <exception>
+#include <thread>
 
 #include "tandem/core/antenna_model.h"
 #include "tandem/core/assert.h"
@@ -10,6 +12,7 @@
 #include "tandem/ekf/filter_run.h"
 #include "tandem/geodesy/antenna.h"
 #include "tandem/geodesy/earth.h"
+#include "node_feed.h"
 
 namespace tandem::smoother {
 namespace {
@@ -157,38 +160,50 @@ std::vector<ins::FullState> deadReckonedNodes(const NodeSchedule& schedule,
   return out;
 }
 
-std::vector<ins::FullState> filterNodes(const NodeSchedule& schedule, const imu::ImuLog& log,
-                                          const std::vector<GnssEpoch>& gnss,
-                                          const ins::FullState& initial,
-                                          const ins::StateMatrix& P0,
-                                          const SmootherOptions& options) {
+void filterNodes(const NodeSchedule& schedule, const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
+                 const ins::FullState& initial, const ins::StateMatrix& P0, const SmootherOptions& options,
+                 const NodeValueSink& sink) {
   ekf::EkfOptions o;
   static_cast<ins::MeasurementOptions&>(o) = options;  // the same measurement model
   ekf::Ekf filter(initial, P0, o);
   // The estimate at each node time: after the update there (GNSS nodes), else at the IMU epoch.
   struct AtNodes : ekf::FilterObserver {
     const NodeSchedule* schedule;
-    std::vector<ins::FullState> out;
+    const NodeValueSink* sink;
+    ins::FullState last;
     std::size_t next = 1;
+    void emit(const ins::FullState& s) {
+      last = s;
+      (*sink)(next++, last);
+    }
     void take(const ekf::Ekf& e) {
       while (next < schedule->nodes.size() && schedule->nodes[next].t < e.time()) {
-        out.push_back(
-            out.back());  // (a node the filter stepped over: never with the schedule's epochs)
-        out.back().nav.t = schedule->nodes[next++].t;
+        ins::FullState s = last;  // (a node the filter stepped over: never with the schedule's epochs)
+        s.nav.t = schedule->nodes[next].t;
+        emit(s);
       }
-      if (next < schedule->nodes.size() && schedule->nodes[next].t == e.time()) {
-        out.push_back(e.estimate());
-        ++next;
-      }
+      if (next < schedule->nodes.size() && schedule->nodes[next].t == e.time()) emit(e.estimate());
     }
     void onGnss(const ekf::Ekf& e, const GnssEpoch&, const ekf::UpdateResult&) override { take(e); }
     void onOutput(const ekf::Ekf& e) override { take(e); }
   } at;
   at.schedule = &schedule;
-  at.out.push_back(initial);
+  at.sink = &sink;
+  at.last = initial;
+  sink(0, initial);
   ekf::runFilter(log, gnss, filter, at);
-  while (at.out.size() < schedule.nodes.size()) at.out.push_back(filter.estimate());
-  return at.out;
+  while (at.next < schedule.nodes.size()) at.emit(filter.estimate());
+}
+
+std::vector<ins::FullState> filterNodes(const NodeSchedule& schedule, const imu::ImuLog& log,
+                                          const std::vector<GnssEpoch>& gnss,
+                                          const ins::FullState& initial,
+                                          const ins::StateMatrix& P0,
+                                          const SmootherOptions& options) {
+  std::vector<ins::FullState> out;
+  filterNodes(schedule, log, gnss, initial, P0, options,
+              [&out](std::size_t, const ins::FullState& s) { out.push_back(s); });
+  return out;
 }
 
 namespace {
@@ -204,25 +219,49 @@ BatchResult runBatchOnce(const imu::ImuLog& log, const std::vector<GnssEpoch>& g
   stats.nodes = sched.nodes.size();
   stats.gnss_nodes = sched.gnss_nodes;
   stats.outage_nodes = sched.outage_nodes;
-  const std::vector<ins::FullState> init =
-      options.initializer == BatchInitializer::kFilter
-          ? filterNodes(sched, log, gnss, initial, P0, options)
-          : deadReckonedNodes(sched, gnss, initial, options);
   if (!P0.allFinite()) {
     stats.failure = "the initial covariance is not finite";
     return result;
   }
-  for (std::size_t k = 0; k < init.size(); ++k) {  // Ceres aborts on a non-finite parameter block
-    if (!ins::isFinite(init[k])) {
-      stats.failure = "the initial value of node " + std::to_string(k) + " (t = " +
-                      std::to_string(sched.nodes[k].t.seconds()) + " s) is not finite";
-      return result;
-    }
-  }
   ChainGraph graph(options, gnss);
-  for (std::size_t k = 0; k < sched.nodes.size(); ++k) {
-    graph.addNode(sched.nodes[k], init[k], k > 0 ? &sched.intervals[k - 1] : nullptr);
+  // The nodes go into the graph (preintegration, factors) on a second thread while the initializing
+  // filter runs: each node as soon as the filter has passed it (detail::NodeFeed). The same graph as
+  // adding them after the filter, in the same order.
+  detail::NodeFeed feed(sched.nodes.size());
+  std::exception_ptr build_error;
+  std::thread builder([&] {
+    try {
+      for (std::size_t k = 0; k < feed.size(); ++k) {
+        const ins::FullState* value = feed.wait(k);
+        if (value == nullptr) return;  // the filter stopped (its exception is rethrown below)
+        if (!ins::isFinite(*value)) {  // Ceres aborts on a non-finite parameter block
+          stats.failure = "the initial value of node " + std::to_string(k) + " (t = " +
+                          std::to_string(sched.nodes[k].t.seconds()) + " s) is not finite";
+          return;
+        }
+        graph.addNode(sched.nodes[k], *value, k > 0 ? &sched.intervals[k - 1] : nullptr);
+      }
+    } catch (...) {
+      build_error = std::current_exception();
+    }
+  });
+  const NodeValueSink publish = [&feed](std::size_t k, const ins::FullState& s) { feed.publish(k, s); };
+  try {
+    if (options.initializer == BatchInitializer::kFilter) {
+      filterNodes(sched, log, gnss, initial, P0, options, publish);
+    } else {
+      const std::vector<ins::FullState> dead_reckoned = deadReckonedNodes(sched, gnss, initial, options);
+      for (std::size_t k = 0; k < dead_reckoned.size(); ++k) publish(k, dead_reckoned[k]);
+    }
+  } catch (...) {
+    feed.close();
+    builder.join();
+    throw;
   }
+  feed.close();
+  builder.join();
+  if (build_error) std::rethrow_exception(build_error);
+  if (!stats.failure.empty()) return result;
   // The prior is about the configured initial state, not the dead-reckoned node 0 (they are equal).
   graph.addInitialPrior(P0);
   stats.zupt_factors = graph.zuptFactors();

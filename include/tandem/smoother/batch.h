@@ -18,6 +18,7 @@
 // solver: the estimate is the minimum of the factor graph.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -97,6 +98,11 @@ std::vector<ins::FullState> deadReckonedNodes(const NodeSchedule& schedule,
                                                 const std::vector<GnssEpoch>& gnss,
                                                 const ins::FullState& initial,
                                                 const SmootherOptions& options);
+// The filter's estimates at the nodes, to sink(k, value) in node order as the filter passes them.
+using NodeValueSink = std::function<void(std::size_t, const ins::FullState&)>;
+void filterNodes(const NodeSchedule& schedule, const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
+                 const ins::FullState& initial, const ins::StateMatrix& P0, const SmootherOptions& options,
+                 const NodeValueSink& sink);
 std::vector<ins::FullState> filterNodes(const NodeSchedule& schedule, const imu::ImuLog& log,
                                           const std::vector<GnssEpoch>& gnss,
                                           const ins::FullState& initial,
