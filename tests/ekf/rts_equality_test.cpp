@@ -123,16 +123,27 @@ TEST(RtsStreaming, StopsWhenTheSinkSaysSo) {
              opt);
   RtsRecorder recorder(filter, opt.noise, true, &o.imu_measured);
   runFilter(o.imu_measured, o.gnss, filter, recorder);
-  std::size_t n = 0;
-  Timestamp last;
-  recorder.smooth([&](const SmoothedEpoch& e) {
-    if (n > 0) {
-      EXPECT_LT(last, e.state.nav.t);  // time order
-    }
-    last = e.state.nav.t;
-    return ++n < 1000;
-  });
-  EXPECT_EQ(n, 1000u);
+  // The segments after the first are smoothed two at a time (the odd ones on a second thread, rts.cpp):
+  // a stop anywhere, in either thread's segment, gives exactly the epochs before it, in time order,
+  // equal to the full run's.
+  const std::vector<SmoothedEpoch> all = recorder.smooth();
+  ASSERT_GT(all.size(), 3000u);
+  for (const std::size_t stop : {std::size_t{1}, std::size_t{1000}, std::size_t{1700}, all.size() / 2 + 77,
+                                 all.size() - 1}) {
+    std::size_t n = 0;
+    Timestamp last;
+    recorder.smooth([&](const SmoothedEpoch& e) {
+      if (n > 0) {
+        EXPECT_LT(last, e.state.nav.t);  // time order
+      }
+      last = e.state.nav.t;
+      EXPECT_EQ(e.state.nav.t, all[n].state.nav.t);
+      EXPECT_EQ(e.P_nav, all[n].P_nav);
+      EXPECT_EQ(e.state.nav.p_llh, all[n].state.nav.p_llh);
+      return ++n < stop;
+    });
+    EXPECT_EQ(n, stop);
+  }
 }
 
 }  // namespace

@@ -137,6 +137,8 @@ class RtsRecorder : public FilterObserver {
     std::vector<FactorRows> Nt;  // the information factor after each step (process_model.h)
   };
 
+  class SegmentAhead;  // smooths the next segment on a second thread (rts.cpp)
+
   void addBoundary(const Ekf& ekf, bool update);
   void addStep(const imu::ImuSample& raw_step);
   std::vector<SegmentEnd> adjointsAtBoundaries(std::size_t* failed_nodes) const;
