@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <future>
+#include <optional>
+#include <thread>
 #include <utility>
 
 #include "tandem/core/huge_pages.h"
@@ -46,7 +49,22 @@ PlausibilityReport checkPlausibility(const ImuLog& log, double nominal_rate_hz, 
   if (log.empty()) return r;
   std::size_t gyro_over = 0, accel_over = 0;
   long first_gyro_over = -1, first_accel_over = -1;
-  // One buffer for the three statistics in turn (each a pass over the log): a third of the page faults.
+  // The 99th percentile of the rate on a second thread for a long log (each statistic is a pass over
+  // the log and an nth_element of its values); the force and the interval here, in one buffer in turn.
+  const auto rateP99 = [&log]() {
+    std::vector<double> rate;
+    rate.reserve(log.size());
+    adviseHugePages(rate);
+    for (const ImuSample& s : log) {
+      if (s.dt > 0.0) rate.push_back(s.dtheta_b.norm() / s.dt);
+    }
+    return percentile(rate, 0.99);
+  };
+  constexpr std::size_t kThreadFrom = 1 << 16;  // samples
+  std::optional<std::future<double>> p99;
+  if (log.size() >= kThreadFrom && std::thread::hardware_concurrency() >= 2) {
+    p99.emplace(std::async(std::launch::async, rateP99));
+  }
   std::vector<double> values;
   values.reserve(log.size());
   adviseHugePages(values);
@@ -61,15 +79,11 @@ PlausibilityReport checkPlausibility(const ImuLog& log, double nominal_rate_hz, 
   }
   r.median_force = percentile(values, 0.5);
   values.clear();
-  for (const ImuSample& s : log) {
-    if (s.dt > 0.0) values.push_back(s.dtheta_b.norm() / s.dt);
-  }
-  r.p99_rate = percentile(values, 0.99);
-  values.clear();
   for (std::size_t k = 1; k < log.size(); ++k) {
     if (log[k].dt > 0.0) values.push_back(log[k].dt);
   }
   r.median_dt = percentile(values, 0.5);
+  r.p99_rate = p99 ? p99->get() : rateP99();
   const double nominal_dt = nominal_rate_hz > 0.0 ? 1.0 / nominal_rate_hz : 0.0;
   const double period = r.median_dt > 0.0 ? r.median_dt : nominal_dt;
   if (!(r.median_force >= kMinMedianForce && r.median_force <= kMaxMedianForce)) {
