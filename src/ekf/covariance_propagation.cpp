@@ -31,7 +31,9 @@ double u(const Transition& tr, int i, int k) { return k < kNavDim ? tr.phi_nn(i,
 // On x86-64 the row products are also compiled for AVX, chosen at load time when the CPU has it:
 // twice the doubles per instruction, the same sums (each element's products and additions in the
 // same order, rounded one by one: AVX without FMA changes no result).
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+// (Not under ThreadSanitizer: the clones' resolver runs while the dynamic loader relocates, before
+// TSan's runtime is up, and its instrumented code crashes there.)
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define TANDEM_AVX_CLONES __attribute__((target_clones("avx", "default")))
 #else
 #define TANDEM_AVX_CLONES
