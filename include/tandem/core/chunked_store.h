@@ -42,8 +42,9 @@ class ChunkedStore {
   // A new element at the end, default-initialized; the reference stays valid while the store lives.
   T& emplace_back() {
     if (size_ == chunks_.size() * kChunk) {
-      chunks_.emplace_back(::operator new(kBytes, kAlign));
-      adviseHugePages(chunks_.back().get(), kBytes);
+      std::unique_ptr<void, Free> chunk(::operator new(kBytes, kAlign));  // owned before the vector grows
+      adviseHugePages(chunk.get(), kBytes);
+      chunks_.push_back(std::move(chunk));
     }
     T* element = new (slot(size_)) T;
     ++size_;
