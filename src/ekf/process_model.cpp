@@ -28,14 +28,14 @@ struct LocalEarth {
 
 LocalEarth localEarth(const NavState& nav) {
   LocalEarth e;
-  const double lat = nav.p_llh.x(), h = nav.p_llh.z();
-  e.s = std::sin(lat);
-  e.c = std::cos(lat);
+  const double h = nav.p_llh.z();
+  const geodesy::LatitudeTrig trig = geodesy::LatitudeTrig::of(nav.p_llh.x());
+  e.s = trig.sin;
+  e.c = trig.cos;
   e.t = e.s / e.c;
-  const double w_sq = 1.0 - geodesy::kWgs84E2 * e.s * e.s;
-  const double w = std::sqrt(w_sq);
-  e.r_prime_vertical = geodesy::kWgs84A / w;  // Groves eqs. 2.105-2.106, as geodesy::radiiOfCurvature
-  e.r_meridian = geodesy::kWgs84A * (1.0 - geodesy::kWgs84E2) / (w_sq * w);
+  const geodesy::Radii r = geodesy::radiiOfCurvature(trig);  // Groves eqs. 2.105-2.106
+  e.r_prime_vertical = r.prime_vertical;
+  e.r_meridian = r.meridian;
   e.rm = e.r_meridian + h;
   e.rn = e.r_prime_vertical + h;
   return e;

@@ -11,14 +11,20 @@ LatitudeTrig LatitudeTrig::of(double lat) {
   return LatitudeTrig{std::sin(lat), std::cos(lat)};  // one sincos: the same values as sin and cos
 }
 
-Radii radiiOfCurvature(const LatitudeTrig& trig) {
-  const double s = trig.sin;
+namespace {
+
+// The radii need sin L only.
+Radii radiiFromSin(double s) {
   const double w_sq = 1.0 - kWgs84E2 * s * s;
   const double w = std::sqrt(w_sq);
   return Radii{kWgs84A * (1.0 - kWgs84E2) / (w_sq * w), kWgs84A / w};
 }
 
-Radii radiiOfCurvature(double lat) { return radiiOfCurvature(LatitudeTrig{std::sin(lat), 0.0}); }
+}  // namespace
+
+Radii radiiOfCurvature(const LatitudeTrig& trig) { return radiiFromSin(trig.sin); }
+
+Radii radiiOfCurvature(double lat) { return radiiFromSin(std::sin(lat)); }
 
 Eigen::Vector3d earthRateNed(const LatitudeTrig& trig) {
   return Eigen::Vector3d(kEarthRate * trig.cos, 0.0, -kEarthRate * trig.sin);

@@ -38,13 +38,11 @@ void Strapdown::update(const imu::ImuSample& sample) {
   const Eigen::Vector3d p0 = state_.p_llh;
   const Eigen::Vector3d v0 = state_.v_eb_n;
 
-  // 1. Midpoint by linear extrapolation of the last velocity change. The latitude functions at p0,
-  // p_mid and lat_mid (below) are computed once each (geodesy::LatitudeTrig: the same numbers).
+  // 1. Midpoint by linear extrapolation of the last velocity change. The latitude functions at p_mid
+  // and lat_mid (below) are computed once each (geodesy::LatitudeTrig: the same numbers).
   Eigen::Vector3d v_mid = v0;
   if (has_prev_ && dt_prev_ > 0.0) v_mid += 0.5 * (dt / dt_prev_) * (v0 - v_prev_n_);
-  const geodesy::LatitudeTrig trig0 = geodesy::LatitudeTrig::of(p0.x());
-  const Eigen::Vector3d p_mid =
-      p0 + geodesy::llhPerNed(p0, trig0, geodesy::radiiOfCurvature(trig0)).cwiseProduct(0.25 * dt * (v0 + v_mid));
+  const Eigen::Vector3d p_mid = geodesy::llhPlusNed(p0, 0.25 * dt * (v0 + v_mid));
   const geodesy::LatitudeTrig trig_mid = geodesy::LatitudeTrig::of(p_mid.x());
   const geodesy::Radii r_mid = geodesy::radiiOfCurvature(trig_mid);
   const Eigen::Vector3d w_ie_n = geodesy::earthRateNed(trig_mid);
