@@ -47,34 +47,44 @@ std::string forceCause(double median_force, double dt) {
 PlausibilityReport checkPlausibility(const ImuLog& log, double nominal_rate_hz, const std::string& what) {
   PlausibilityReport r;
   if (log.empty()) return r;
-  std::size_t gyro_over = 0, accel_over = 0;
-  long first_gyro_over = -1, first_accel_over = -1;
-  // The 99th percentile of the rate on a second thread for a long log (each statistic is a pass over
-  // the log and an nth_element of its values); the force and the interval here, in one buffer in turn.
-  const auto rateP99 = [&log]() {
+  // The rate statistics (its 99th percentile, the samples above full scale) on a second thread for a
+  // long log: each statistic is a pass over the log and an nth_element of its values. The force and the
+  // interval here, in one buffer in turn.
+  struct RateStats {
+    double p99 = 0.0;
+    std::size_t over = 0;
+    long first_over = -1;
+  };
+  const auto rateStats = [&log]() {
+    RateStats out;
     std::vector<double> rate;
     rate.reserve(log.size());
     adviseHugePages(rate);
-    for (const ImuSample& s : log) {
-      if (s.dt > 0.0) rate.push_back(s.dtheta_b.norm() / s.dt);
+    for (std::size_t k = 0; k < log.size(); ++k) {
+      const ImuSample& s = log[k];
+      if (!(s.dt > 0.0)) continue;
+      const double w = s.dtheta_b.norm() / s.dt;
+      rate.push_back(w);
+      if (w > kMaxGyroFullScale && out.over++ == 0) out.first_over = static_cast<long>(k);
     }
-    return percentile(rate, 0.99);
+    out.p99 = percentile(rate, 0.99);
+    return out;
   };
   constexpr std::size_t kThreadFrom = 1 << 16;  // samples
-  std::optional<std::future<double>> p99;
+  std::optional<std::future<RateStats>> rate_async;
   if (log.size() >= kThreadFrom && std::thread::hardware_concurrency() >= 2) {
-    p99.emplace(std::async(std::launch::async, rateP99));
+    rate_async.emplace(std::async(std::launch::async, rateStats));
   }
+  std::size_t accel_over = 0;
+  long first_accel_over = -1;
   std::vector<double> values;
   values.reserve(log.size());
   adviseHugePages(values);
   for (std::size_t k = 0; k < log.size(); ++k) {
     const ImuSample& s = log[k];
     if (!(s.dt > 0.0)) continue;
-    const double w = s.dtheta_b.norm() / s.dt;
     const double f = s.dv_b.norm() / s.dt;
     values.push_back(f);
-    if (w > kMaxGyroFullScale && gyro_over++ == 0) first_gyro_over = static_cast<long>(k);
     if (f > kMaxAccelFullScale && accel_over++ == 0) first_accel_over = static_cast<long>(k);
   }
   r.median_force = percentile(values, 0.5);
@@ -83,7 +93,10 @@ PlausibilityReport checkPlausibility(const ImuLog& log, double nominal_rate_hz, 
     if (log[k].dt > 0.0) values.push_back(log[k].dt);
   }
   r.median_dt = percentile(values, 0.5);
-  r.p99_rate = p99 ? p99->get() : rateP99();
+  const RateStats rate = rate_async ? rate_async->get() : rateStats();
+  r.p99_rate = rate.p99;
+  const std::size_t gyro_over = rate.over;
+  const long first_gyro_over = rate.first_over;
   const double nominal_dt = nominal_rate_hz > 0.0 ? 1.0 / nominal_rate_hz : 0.0;
   const double period = r.median_dt > 0.0 ? r.median_dt : nominal_dt;
   if (!(r.median_force >= kMinMedianForce && r.median_force <= kMaxMedianForce)) {
