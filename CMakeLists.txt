@@ -15,6 +15,7 @@ option(TANDEM_BUILD_BENCH "Build the benchmarks" ON)
 option(TANDEM_BUILD_SLOW_TESTS "Build the test executables labelled slow (scripts/sanitize: OFF)" ON)
 option(TANDEM_FUZZ "Build the libFuzzer targets of the io readers (clang++; docs/fuzzing.md)" OFF)
 option(TANDEM_LTO "Release builds with g++: link the tandem binary with link-time optimization" ON)
+option(TANDEM_STATIC_DEPS "Release builds with g++: link the tandem binary with the static archives of its third-party libraries" ON)
 
 if(TANDEM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -34,6 +35,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
+include(cmake/TandemStaticDeps.cmake)
 
 # Link-time optimization of the tandem binary (cross-module inlining: the mechanization's geodesy calls,
 # the filter's steps; tandem run -e ekf ~4 % faster, the same output bytes). Every library and the apps

@@ -24,3 +24,8 @@ if(TANDEM_LTO_ACTIVE)
   target_compile_options(tandem PRIVATE -flto=auto)
   target_link_options(tandem PRIVATE -flto=auto)
 endif()
+if(TANDEM_STATIC_DEPS_ACTIVE)
+  # cmake/TandemStaticDeps.cmake: the third-party archives, libstdc++ and libgcc linked in (start-up).
+  set_target_properties(tandem PROPERTIES TANDEM_STATIC_DEPS ON)
+  target_link_options(tandem PRIVATE -static-libstdc++ -static-libgcc)
+endif()
