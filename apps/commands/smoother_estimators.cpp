@@ -116,7 +116,8 @@ std::string windowSummary(const smoother::WindowStats& st, const smoother::Smoot
     << static_cast<double>(st.iterations) / std::max<std::size_t>(st.nodes, 1) << " iterations and "
     << 1e3 * st.solve_s / std::max<std::size_t>(st.nodes, 1) << " ms CPU of solver per node, "
     << 1e3 * st.total_s / std::max<std::size_t>(st.nodes, 1)
-    << " ms CPU per node in all; GNSS: " << c.position_gated + c.velocity_gated
+    << " ms CPU per node in all (+ " << 1e3 * st.lagged_rows_s / std::max<std::size_t>(st.nodes, 1)
+    << " on the lagged rows' thread); GNSS: " << c.position_gated + c.velocity_gated
     << " rejected by the innovation gate (" << st.gate_reopened << " re-opened), "
     << c.position_dropped + c.velocity_dropped << " dropped and "
     << c.position_reweighted + c.velocity_reweighted << " re-weighted by the chi-square test; "

@@ -74,13 +74,13 @@ int main(int argc, char** argv) {
       "mean %.2f, max %d\n"
       "  whole run %.3f s CPU (%.3f s wall) = %.3f ms CPU per node: solves %.3f s, covariances "
       "%.3f s, "
-      "marginalization %.3f s; rows: lagged %zu, realtime %zu\n"
+      "marginalization %.3f s; + %.3f ms CPU per node on the lagged rows' thread; rows: lagged %zu, realtime %zu\n"
       "  GNSS chi2: position %zu dropped, velocity %zu dropped; re-integrated %zu; marginalized "
       "%zu\n",
       name.c_str(), so.window_s, so.window_max_iterations, st.nodes, st.gnss_nodes, st.outage_nodes,
       st.solves, 1e3 * sum / t.size(), 1e3 * t[t.size() / 2], 1e3 * t[t.size() * 95 / 100],
       1e3 * t.back(), it_sum / st.node_iterations.size(), it_max, st.total_s, st.wall_s,
-      1e3 * st.total_s / st.nodes, st.solve_s, st.covariance_s, st.marginalization_s, lagged,
+      1e3 * st.total_s / st.nodes, st.solve_s, st.covariance_s, st.marginalization_s, 1e3 * st.lagged_rows_s / st.nodes, lagged,
       realtime, st.outliers.position_dropped, st.outliers.velocity_dropped, st.reintegrated,
       st.marginalized);
   std::printf("  GNSS innovation gate: position %zu, velocity %zu rejected, %zu re-opened\n",

@@ -6,6 +6,7 @@
 #include <ctime>
 #include <optional>
 
+#include "lagged_rows.h"
 #include "tandem/smoother/node_schedule.h"
 #include "window_heading.h"
 
@@ -48,12 +49,11 @@ class Window {
          const OutputSink& realtime, WindowStats& stats)
       : sched_(sched),
         options_(options),
-        lagged_(lagged),
         realtime_(realtime),
         stats_(stats),
         graph_(graphOptions(options), gnss, true),
         mech_rt_(initial.nav),
-        mech_lag_(initial.nav),
+        lagged_rows_(sched, initial.nav, lagged),
         fix_(options.window_heading_fix) {
     graph_.setSparseLibrary(ceres::EIGEN_SPARSE);
   }
@@ -119,6 +119,7 @@ class Window {
     propagateInterval(mech_rt_, newest_.state, sched_.tail, true,
                       [&](const NavState& s) { emitRealtime(s, newest_); });
     flush();
+    stats_.lagged_rows_s = lagged_rows_.finish();
   }
 
  private:
@@ -243,10 +244,7 @@ class Window {
   }
 
   void emitLagged(const NodeEstimate& e, const NodeEstimate* next, std::size_t index) {
-    const bool node_row = index > 0 && sched_.intervals[index - 1].output_at_end.back() != 0;
-    const bool last = index + 1 == sched_.nodes.size();
-    emitNodeRows(mech_lag_, e, next, last ? sched_.tail : sched_.intervals[index], node_row, last,
-                 lagged_);
+    lagged_rows_.push(e, next, index);
   }
 
   void flush() {
@@ -263,12 +261,11 @@ class Window {
 
   const NodeSchedule& sched_;
   const SmootherOptions& options_;
-  const OutputSink& lagged_;
   const OutputSink& realtime_;
   WindowStats& stats_;
   ChainGraph graph_;
   ins::Strapdown mech_rt_;
-  ins::Strapdown mech_lag_;
+  detail::LaggedRows lagged_rows_;  // the leaving nodes' rows, on a second thread
   NodeEstimate newest_;
   // The linearization after the last solve, the nodes that left since eliminated: the first
   // info_.diagonal.size() nodes of the graph.

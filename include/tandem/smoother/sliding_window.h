@@ -52,6 +52,8 @@ struct WindowStats {
   double covariance_s = 0.0;       // linearization and marginal covariances
   double marginalization_s = 0.0;  // Schur complements and block removal
   double total_s = 0.0;  // whole run (schedule, solves, marginalization, covariances, output)
+  // The lagged rows' thread (the leaving nodes' re-propagation, lagged_rows.h), not in total_s.
+  double lagged_rows_s = 0.0;
   double wall_s = 0.0;   // whole run, wall clock
   std::vector<double> node_solve_s;  // per node: solver CPU time of all its solves
   std::vector<int> node_iterations;  // per node: iterations of all its solves
