@@ -177,6 +177,30 @@ ChainInformation ChainGraph::linearize() const {
   return info;
 }
 
+// Ceres would remove a parameter block's remaining residual blocks in the order of a hash set keyed by
+// their addresses, and each removal moves the program's last residual block into the freed slot: the
+// program's order, the order of every later evaluation's sums (cost, gradient, J^T J), and so the window's
+// round-off, would follow the heap layout (the last digits of window.csv moved between builds; test
+// WindowReproducible.*). Removed here in the order of the node's fields, nothing is left for Ceres to order.
+void ChainGraph::removeFactorsOf(ChainNode& n) {
+  const auto remove = [&](ceres::ResidualBlockId& id) {
+    if (id == nullptr) return;
+    problem_->RemoveResidualBlock(id);
+    id = nullptr;
+  };
+  remove(n.prior_id);
+  remove(n.nhc_id);
+  for (NhcInstant& c : n.nhc_between) remove(c.id);
+  remove(n.zupt_id);
+  for (ZuptInstant& c : n.zupt_between) remove(c.id);
+  remove(n.gnss_position.id);
+  n.gnss_position.active = false;
+  remove(n.gnss_velocity.id);
+  n.gnss_velocity.active = false;
+  remove(n.imu_id);
+  remove(n.process_id);
+}
+
 void ChainGraph::marginalizeOldest() {
   TANDEM_ASSERT(nodes_.size() >= 2, "ChainGraph::marginalizeOldest: needs two nodes");
   TANDEM_ASSERT(!calibrating(), "ChainGraph: calibration is the batch's (not the window's)");
@@ -221,6 +245,7 @@ void ChainGraph::marginalizeOldest() {
   const NodeMatrix& H01 = info.upper[0];
   const NodeMatrix H = info.diagonal[1] - H01.transpose() * H00_inv * H01;
   const NodeVector b = info.gradient[1] - H01.transpose() * H00_inv * info.gradient[0];
+  removeFactorsOf(n0);
   problem_->RemoveParameterBlock(n0.nav.data());
   problem_->RemoveParameterBlock(n0.sensors.data());
   if (n1.prior)

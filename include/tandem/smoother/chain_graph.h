@@ -214,6 +214,8 @@ class ChainGraph {
                                    double scale);
 
   void deactivate(GnssFactorState& g);
+  // Removes every factor of node n, one by one in a fixed order (marginalizeOldest, before its blocks).
+  void removeFactorsOf(ChainNode& n);
   // Every factor enters the problem through a CachedCost (owned by the problem; the factor by the graph).
   template <class... Blocks>
   ceres::ResidualBlockId addResidual(const ceres::CostFunction* cost, ceres::LossFunction* loss,
