@@ -3,11 +3,6 @@
 #include <cmath>
 #include <string>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <algorithm>
-
-#include "tandem/core/antenna_model.h"
 #include "tandem/core/assert.h"
 #include "tandem/core/chi2.h"
 #include "tandem/core/rotation.h"
@@ -213,97 +208,6 @@ void ChainGraph::reintegrateInstants(ChainNode& n, const preint::SensorVector& s
   }
 }
 
-void ChainGraph::addGnssFactors(ChainNode& n, const NodeSpec& spec) {
-  createGnssFactors(n, spec);
-  if (n.gnss_position.cost) activate(n.gnss_position, n.nav.data(), nullptr);
-  if (n.gnss_velocity.cost) activate(n.gnss_velocity, n.nav.data(), n.sensors.data());
-}
-
-void ChainGraph::createGnssFactors(ChainNode& n, const NodeSpec& spec) {
-  if (spec.gnss_index < 0) return;
-  const GnssEpoch& e = gnss_[static_cast<std::size_t>(spec.gnss_index)];
-  const double scale = options_.qualityStdScale(e.quality);
-  const Eigen::Vector3d pos_std = (scale * e.pos_std_n).cwiseMax(1e-6);
-  if (calibrating()) {
-    createCalibratedGnssFactors(n, spec, e, scale);
-    return;
-  }
-  n.gnss_position.cost =
-      std::make_unique<factors::GnssPositionFactor>(e.p_llh, pos_std, options_.p_b_a_b);
-  if (options_.use_velocity && e.has_velocity) {
-    const Eigen::Vector3d w_var =
-        spec.rate_window_s > 0.0
-            ? Eigen::Vector3d(options_.noise.arw.cwiseAbs2() / spec.rate_window_s)
-            : Eigen::Vector3d::Zero();
-    const Eigen::Vector3d vel_std = (scale * e.vel_std_n).cwiseMax(1e-6);
-    const NavState nav = factors::navFromBlock(n.nav.data());
-    n.gnss_velocity.cost = std::make_unique<factors::GnssVelocityFactor>(
-        e.v_n, vel_std, spec.w_raw_b, w_var, options_.p_b_a_b, nav.q_n_b);
-  }
-}
-
-void ChainGraph::createCalibratedGnssFactors(ChainNode& n, const NodeSpec& spec, const GnssEpoch& e,
-                                             double scale) {
-  const double tau0 = options_.calibrate.time_offset0;
-  const Eigen::Vector3d pos_std = (scale * e.pos_std_n).cwiseMax(1e-6);
-  n.gnss_position.cost =
-      std::make_unique<factors::GnssPositionCalibFactor>(e.p_llh, pos_std, spec.w_raw_b, tau0);
-  if (!options_.use_velocity || !e.has_velocity) return;
-  const Eigen::Vector3d w_var =
-      spec.rate_window_s > 0.0
-          ? Eigen::Vector3d(options_.noise.arw.cwiseAbs2() / spec.rate_window_s)
-          : Eigen::Vector3d::Zero();
-  const Eigen::Vector3d vel_std = (scale * e.vel_std_n).cwiseMax(1e-6);
-  const ins::FullState s = n.state();
-  const Eigen::Vector3d f_b = spec.f_raw_b - s.sensors.accel_bias;
-  const Eigen::Vector3d& p = s.nav.p_llh;
-  // The first node has no IMU data before it: its acceleration is unknown and its velocity gives no
-  // information on the time offset (a_n = 0, as the filter's), rather than the -g of a zero force.
-  const Eigen::Vector3d a_n =
-      spec.rate_window_s > 0.0
-          ? antenna::accelerationN(s.nav.q_n_b.toRotationMatrix(), f_b, geodesy::normalGravityNed(p.x(), p.z()),
-                                   geodesy::earthRateNed(p.x()), geodesy::transportRateNed(p, s.nav.v_eb_n),
-                                   s.nav.v_eb_n)
-          : Eigen::Vector3d::Zero();
-  n.gnss_velocity.cost = std::make_unique<factors::GnssVelocityCalibFactor>(
-      e.v_n, vel_std, spec.w_raw_b, w_var, options_.p_b_a_b, s.nav.q_n_b, a_n, tau0);
-}
-
-std::vector<double*> ChainGraph::gnssParameters(ChainNode& n, bool velocity) {
-  std::vector<double*> p = {n.nav.data()};
-  if (velocity) p.push_back(n.sensors.data());
-  if (calibrating()) {
-    p.push_back(lever_.data());
-    p.push_back(time_offset_.data());
-  }
-  return p;
-}
-
-void ChainGraph::activate(GnssFactorState& g, double* nav, double* sensors) {
-  ceres::LossFunction* loss = lossOf(g);
-  if (calibrating()) {
-    std::vector<double*> p = {nav};
-    if (sensors != nullptr) p.push_back(sensors);
-    p.push_back(lever_.data());
-    p.push_back(time_offset_.data());
-    g.id = addResidual(g.cost.get(), loss, p);
-    g.active = true;
-    return;
-  }
-  if (sensors == nullptr) {
-    g.id = addResidual(g.cost.get(), loss, nav);
-  } else {
-    g.id = addResidual(g.cost.get(), loss, nav, sensors);
-  }
-  g.active = true;
-}
-
-void ChainGraph::deactivate(GnssFactorState& g) {
-  if (!g.active) return;
-  problem_->RemoveResidualBlock(g.id);
-  g.id = nullptr;
-  g.active = false;
-}
 
 void ChainGraph::addInitialPrior(const ins::StateMatrix& P0) {
   ChainNode& n = nodes_.front();
@@ -312,101 +216,6 @@ void ChainGraph::addInitialPrior(const ins::StateMatrix& P0) {
   n.prior_id = addResidual(n.prior.get(), nullptr, n.nav.data(), n.sensors.data());
 }
 
-namespace {
-
-// Stops a solve after a successful step whose cost decrease the quadratic model predicted to
-// within `tolerance` x cost, instead of computing (and factorizing for) one more step that Ceres
-// would discard when its decrease is below function_tolerance. A heuristic: the model's error
-// along the step is O(s^3) and the next step's gain O(s^4) only where Gauss-Newton converges
-// quadratically; in slow directions (weakly observed states, robust losses) it converges
-// linearly and the next step can gain more (docs/smoother.md, speed). Not after a rejected step
-// (a step shortened by the trust region agrees with its model too), nor after a step that removed
-// more cost than is left (the first epoch after an outage: its Jacobians were taken far away).
-class ModelAgreementStop final : public ceres::IterationCallback {
- public:
-  explicit ModelAgreementStop(double tolerance) : tolerance_(tolerance) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    if (s.iteration == 0) return ceres::SOLVER_CONTINUE;
-    if (!s.step_is_successful) rejected_ = true;
-    if (rejected_ || !s.step_is_successful || s.relative_decrease <= 0.0) return ceres::SOLVER_CONTINUE;
-    if (s.cost_change > s.cost) return ceres::SOLVER_CONTINUE;
-    const double model_decrease = s.cost_change / s.relative_decrease;
-    return std::abs(s.cost_change - model_decrease) < tolerance_ * s.cost
-               ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
-               : ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  double tolerance_;
-  bool rejected_ = false;
-};
-
-}  // namespace
-
-ceres::Solver::Summary ChainGraph::solve(int max_iterations, double function_tolerance,
-                                         double model_tolerance) {
-  ceres::Solver::Options o;
-  ModelAgreementStop stop(model_tolerance);
-  if (model_tolerance > 0.0) o.callbacks.push_back(&stop);
-  o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  o.max_num_iterations = max_iterations;
-  o.function_tolerance = function_tolerance;
-  o.gradient_tolerance = 1e-12;
-  o.parameter_tolerance = 1e-10;
-  o.num_threads = options_.num_threads;
-  o.logging_type = ceres::SILENT;
-  o.minimizer_progress_to_stdout = false;
-  o.initial_trust_region_radius = options_.initial_trust_region_radius;
-  // The window's chains (10-120 nodes): Eigen's simplicial LDL^T is cheaper than CHOLMOD's
-  // simplicial factorization and its per-solve analysis (callgrind runWindow: -2.4 % on the 1 Hz
-  // drive, -2.6 % on drive_0708; docs/smoother.md, speed).
-  if (sparse_library_ == ceres::EIGEN_SPARSE && ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE))
-    o.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-  ceres::Solver::Summary summary;
-  // Health guard: Ceres CHECK-fails (aborts) on non-finite parameters, so they never reach it.
-  if (const std::string bad = nonFiniteNode(); !bad.empty()) {
-    summary.termination_type = ceres::FAILURE;
-    summary.message = bad + " before the solve";
-    return summary;
-  }
-  // A non-finite residual or Jacobian at the initial values is Ceres' own FAILURE before any
-  // iteration (residual_block.cc checks every evaluation; tests CeresInitialEvaluation.*): no extra
-  // evaluation of the whole problem before the solve. Finite residuals whose cost overflows
-  // Ceres reports as usable with an infinite cost: made a FAILURE here.
-  ceres::Solve(o, problem_.get(), &summary);
-  if (summary.termination_type == ceres::FAILURE && summary.iterations.empty()) {
-    // ("Residual and Jacobian evaluation failed." for a non-finite residual or Jacobian)
-    summary.message = "the solve failed at the initial values (Ceres: " + summary.message + ")";
-    return summary;
-  }
-  if (summary.IsSolutionUsable() && !(std::isfinite(summary.initial_cost) && std::isfinite(summary.final_cost))) {
-    summary.termination_type = ceres::FAILURE;
-    summary.message = "the cost is not finite (initial " + std::to_string(summary.initial_cost) + ", final " +
-                      std::to_string(summary.final_cost) + ")";
-    return summary;
-  }
-  if (const std::string bad = nonFiniteNode(); !bad.empty()) {
-    summary.termination_type = ceres::FAILURE;
-    summary.message = bad + " after the solve";
-  }
-  return summary;
-}
-
-std::string ChainGraph::nonFiniteNode() const {
-  for (std::size_t k = 0; k < nodes_.size(); ++k) {
-    const ChainNode& n = nodes_[k];
-    const auto finite = [](const auto& a) {
-      for (const double v : a) {
-        if (!std::isfinite(v)) return false;
-      }
-      return true;
-    };
-    if (!finite(n.nav) || !finite(n.sensors)) {
-      return "node " + std::to_string(k) + " (t = " + std::to_string(n.t.seconds()) + " s) is not finite";
-    }
-  }
-  return "";
-}
 
 std::size_t ChainGraph::reintegrateWhereNeeded() {
   std::size_t count = 0;
@@ -423,38 +232,5 @@ std::size_t ChainGraph::reintegrateWhereNeeded() {
   return count;
 }
 
-OutlierCounts ChainGraph::testGnss(std::size_t first, std::size_t end) {
-  OutlierCounts c;
-  if (gate_position_ <= 0.0) return c;
-  end = std::min(end, nodes_.size());
-  const auto test = [&](GnssFactorState& g, ChainNode& n, bool with_sensors, std::size_t& tested,
-                        std::size_t& dropped, std::size_t& reweighted) {
-    if (!g.cost || g.dropped) return;
-    ++tested;
-    const std::vector<double*> params = gnssParameters(n, with_sensors);
-    Eigen::Vector3d r;
-    g.cost->Evaluate(params.data(), r.data(), nullptr);
-    const double s = r.squaredNorm();
-    const double gate = with_sensors ? gate_velocity_ : gate_position_;
-    if (s <= gate) return;
-    deactivate(g);
-    if (options_.outlier_action == OutlierAction::kDrop) {
-      g.dropped = true;
-      ++dropped;
-      return;
-    }
-    g.scaled_loss =
-        std::make_unique<ceres::ScaledLoss>(nullptr, gate / s, ceres::DO_NOT_TAKE_OWNERSHIP);
-    if (!g.reweighted) ++reweighted;
-    g.reweighted = true;
-    activate(g, n.nav.data(), with_sensors ? n.sensors.data() : nullptr);
-  };
-  for (std::size_t k = first; k < end; ++k) {
-    ChainNode& n = nodes_[k];
-    test(n.gnss_position, n, false, c.position_tested, c.position_dropped, c.position_reweighted);
-    test(n.gnss_velocity, n, true, c.velocity_tested, c.velocity_dropped, c.velocity_reweighted);
-  }
-  return c;
-}
 
 }  // namespace tandem::smoother
