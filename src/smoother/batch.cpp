@@ -8,13 +8,12 @@
 #include "tandem/geodesy/earth.h"
 #include "batch_covariance.h"
 #include "node_feed.h"
+#include "run_clock.h"
 
 namespace tandem::smoother {
 namespace {
 
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+using detail::secondsSince;
 
 void accumulateSummary(const ceres::Solver::Summary& s, BatchStats& stats) {
   if (stats.solves == 0) {

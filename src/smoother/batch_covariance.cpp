@@ -4,16 +4,10 @@
 
 #include <chrono>
 
+#include "run_clock.h"
 #include "tandem/core/rotation.h"
 
 namespace tandem::smoother::detail {
-namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 // Ceres' covariance of every node's (nav, sensors) pair in the tangent space.
 bool ceresCovariances(ChainGraph& graph, const SmootherOptions& options,

@@ -1,17 +1,11 @@
 #include "lagged_rows.h"
 
-#include <ctime>
+#include "run_clock.h"
 
 namespace tandem::smoother::detail {
 namespace {
 
 constexpr std::size_t kRingJobs = 32;  // nodes in flight (~7 kB each)
-
-double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 }  // namespace
 

@@ -3,28 +3,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <optional>
 
 #include "lagged_rows.h"
+#include "run_clock.h"
 #include "tandem/smoother/node_schedule.h"
 #include "window_heading.h"
 
 namespace tandem::smoother {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-// CPU time of the calling thread [s].
-double cpuNow() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using detail::threadCpuSeconds;
 
 // The graph's options: the window's re-integration limits (options.h).
 SmootherOptions graphOptions(const SmootherOptions& options) {
@@ -165,7 +154,7 @@ class Window {
   }
 
   void solveNewest(bool to_convergence = false) {
-    const double t0 = cpuNow();
+    const double t0 = threadCpuSeconds();
     int iterations = 0;
     const auto solve = [&](int max_iterations) {
       const ceres::Solver::Summary s =
@@ -198,17 +187,17 @@ class Window {
         c.position_dropped + c.position_reweighted + c.velocity_dropped + c.velocity_reweighted > 0)
       solve(options_.window_max_iterations);
     if (!stats_.failure.empty()) return;
-    const double dt = cpuNow() - t0;
+    const double dt = threadCpuSeconds() - t0;
     stats_.solve_s += dt;
     stats_.node_solve_s.push_back(dt);
     stats_.node_iterations.push_back(iterations);
     stats_.iterations += static_cast<std::size_t>(iterations);
-    const double t1 = cpuNow();
+    const double t1 = threadCpuSeconds();
     bool ok = true;
     info_ = graph_.linearize();
     newest_ = estimateOf(graph_.node(graph_.size() - 1), lastNodeCovariance(info_, &ok));
     stats_.covariance_failures += ok ? 0 : 1;
-    stats_.covariance_s += cpuNow() - t1;
+    stats_.covariance_s += threadCpuSeconds() - t1;
   }
 
   void add(const OutlierCounts& c) {
@@ -223,7 +212,7 @@ class Window {
 
   // Writes the oldest node's rows (its own and those up to the next node) and marginalizes it.
   void leaveOldest() {
-    const double t0 = cpuNow();
+    const double t0 = threadCpuSeconds();
     bool ok = true;
     // The information of the last solve (its nodes: the newer ones not solved since add no
     // information 30 s back), less the nodes that left since (eliminateFirstNode below).
@@ -233,12 +222,12 @@ class Window {
     // marginalization below keeps as the next node's prior.
     eliminateFirstNode(info_, &ok);
     stats_.covariance_failures += ok ? 0 : 1;
-    const double t1 = cpuNow();
+    const double t1 = threadCpuSeconds();
     stats_.covariance_s += t1 - t0;
     emitLagged(e, nullptr, first_index_);
-    const double t2 = cpuNow();
+    const double t2 = threadCpuSeconds();
     graph_.marginalizeOldest();
-    stats_.marginalization_s += cpuNow() - t2;
+    stats_.marginalization_s += threadCpuSeconds() - t2;
     ++first_index_;
     ++stats_.marginalized;
   }
@@ -284,8 +273,8 @@ WindowStats runWindow(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss
                       const ins::FullState& initial, const ins::StateMatrix& P0,
                       const SmootherOptions& options, const OutputSink& lagged,
                       const OutputSink& realtime) {
-  const auto t0 = Clock::now();
-  const double c0 = cpuNow();
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = threadCpuSeconds();
   WindowStats stats;
   const NodeSchedule sched = buildSchedule(log, gnss, initial.nav.t, options);
   stats.nodes = sched.nodes.size();
@@ -300,8 +289,8 @@ WindowStats runWindow(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss
   const OutputSink realtime_rows = detail::rowsFrom(realtime, first_row);
   Window window(sched, gnss, initial, options, lagged_rows, realtime_rows, stats);
   window.run(initial, P0);
-  stats.total_s = cpuNow() - c0;
-  stats.wall_s = since(t0);
+  stats.total_s = threadCpuSeconds() - c0;
+  stats.wall_s = detail::secondsSince(t0);
   return stats;
 }
 
