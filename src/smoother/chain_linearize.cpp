@@ -193,10 +193,8 @@ void ChainGraph::removeFactorsOf(ChainNode& n) {
   for (NhcInstant& c : n.nhc_between) remove(c.id);
   remove(n.zupt_id);
   for (ZuptInstant& c : n.zupt_between) remove(c.id);
-  remove(n.gnss_position.id);
-  n.gnss_position.active = false;
-  remove(n.gnss_velocity.id);
-  n.gnss_velocity.active = false;
+  deactivate(n.gnss_position);
+  deactivate(n.gnss_velocity);
   remove(n.imu_id);
   remove(n.process_id);
 }

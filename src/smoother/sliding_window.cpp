@@ -224,16 +224,12 @@ class Window {
     stats_.covariance_failures += ok ? 0 : 1;
     const double t1 = threadCpuSeconds();
     stats_.covariance_s += t1 - t0;
-    emitLagged(e, nullptr, first_index_);
+    lagged_rows_.push(e, nullptr, first_index_);
     const double t2 = threadCpuSeconds();
     graph_.marginalizeOldest();
     stats_.marginalization_s += threadCpuSeconds() - t2;
     ++first_index_;
     ++stats_.marginalized;
-  }
-
-  void emitLagged(const NodeEstimate& e, const NodeEstimate* next, std::size_t index) {
-    lagged_rows_.push(e, next, index);
   }
 
   void flush() {
@@ -244,7 +240,7 @@ class Window {
     for (std::size_t k = 0; k < graph_.size(); ++k)
       est.push_back(estimateOf(graph_.node(k), cov[k]));
     for (std::size_t k = 0; k < est.size(); ++k) {
-      emitLagged(est[k], k + 1 < est.size() ? &est[k + 1] : nullptr, first_index_ + k);
+      lagged_rows_.push(est[k], k + 1 < est.size() ? &est[k + 1] : nullptr, first_index_ + k);
     }
   }
 
