@@ -35,6 +35,12 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
+
+# The builds whose tandem binary gets LTO and the static archives (TANDEM_LTO, TANDEM_STATIC_DEPS).
+set(TANDEM_RELEASE_GCC OFF)
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT TANDEM_FUZZ)
+  set(TANDEM_RELEASE_GCC ON)
+endif()
 include(cmake/TandemStaticDeps.cmake)
 
 # Link-time optimization of the tandem binary (cross-module inlining: the mechanization's geodesy calls,
@@ -42,7 +48,7 @@ include(cmake/TandemStaticDeps.cmake)
 # library are compiled to fat LTO objects (GIMPLE and machine code), so only the binary's link runs the
 # LTO passes; tests and benchmarks link the machine code as without it.
 set(TANDEM_LTO_ACTIVE OFF)
-if(TANDEM_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT TANDEM_FUZZ)
+if(TANDEM_LTO AND TANDEM_RELEASE_GCC)
   set(TANDEM_LTO_ACTIVE ON)
 endif()
 
