@@ -74,8 +74,12 @@ struct SmootherOptions : ins::MeasurementOptions {
   int max_iterations = 30;  // per solve (batch); the window uses window_max_iterations
   double function_tolerance = 1e-8;
   // Levenberg-Marquardt's first radius: the problem is nearly linear from the
-  // initial values (filter or prediction), so start close to Gauss-Newton.
-  double initial_trust_region_radius = 1e7;
+  // initial values (filter or prediction), so start as Gauss-Newton (the damping
+  // 1/radius x diag(J^T J) is below round-off); a step that fails still shrinks it.
+  // At 1e7 the damping held back the weakly observed directions (their eigenvalues are
+  // ~1e-7 of their diagonal): the window's solves took 2-6 steps of linear convergence
+  // where one Gauss-Newton step lands (docs/smoother.md, speed).
+  double initial_trust_region_radius = 1e13;
   int num_threads = 1;
   preint::ReintegrationThresholds reintegration;
   int max_reintegration_rounds = 3;
