@@ -124,6 +124,7 @@ std::string windowSummary(const smoother::WindowStats& st, const smoother::Smoot
     << st.reintegrated << " re-integrations; " << st.marginalized << " nodes marginalized";
   if (o.zupt) s << "; ZUPT/ZARU " << st.zupt_factors << " factors, " << st.zupt_dropped << " static epochs dropped";
   if (st.not_converged > 0) s << "; " << st.not_converged << " solves stopped at the iteration limit";
+  if (st.newton_stops > 0) s << "; " << st.newton_stops << " solves ended by the Newton decrement test";
   if (st.covariance_failures > 0) s << "; " << st.covariance_failures << " covariances not positive definite";
   if (o.window_heading_fix) {
     s.precision(10);
@@ -161,6 +162,7 @@ Result<smoother::SmootherOptions> smootherOptions(const config::RunConfig& confi
   o.window_function_tolerance = sc.window_function_tolerance;
   o.window_solve_every = sc.window_solve_every;
   o.window_model_stop = sc.window_model_stop;
+  o.window_newton_stop = sc.window_newton_stop;
   const config::CalibrateConfig& cal = config.calibrate;
   o.calibrate.time_offset = cal.time_offset;
   o.calibrate.lever_arm = cal.lever_arm;

@@ -2,7 +2,8 @@
 // per-node solve time (mean, median, 95th percentile, max) and iterations,
 // and the whole run, best of `repeats` runs (single runs on a shared machine
 // vary by up to ~40 %: CPU frequency). Arguments: grade [window_s
-// [max_iterations [pos|posvel [function_tolerance [repeats (3) [solve_every [model_stop (0|1)]]]]]]].
+// [max_iterations [pos|posvel [function_tolerance [repeats (3) [solve_every [model_stop (0|1)
+// [newton_stop (1|0)]]]]]]]]].
 #include <malloc.h>
 
 #include <algorithm>
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   const int repeats = argc > 6 ? std::max(1, std::stoi(argv[6])) : 3;
   if (argc > 7) so.window_solve_every = std::stoi(argv[7]);
   if (argc > 8) so.window_model_stop = std::stoi(argv[8]) != 0;
+  if (argc > 9) so.window_newton_stop = std::stoi(argv[9]) != 0;
   std::vector<NavState> lag_nav, rt_nav;
   smoother::WindowStats st;
   std::vector<double> per_node_ms;
@@ -76,13 +78,13 @@ int main(int argc, char** argv) {
       "%.3f s, "
       "marginalization %.3f s; + %.3f ms CPU per node on the lagged rows' thread; rows: lagged %zu, realtime %zu\n"
       "  GNSS chi2: position %zu dropped, velocity %zu dropped; re-integrated %zu; marginalized "
-      "%zu\n",
+      "%zu; %zu solves ended by the Newton decrement test, %zu at the iteration limit\n",
       name.c_str(), so.window_s, so.window_max_iterations, st.nodes, st.gnss_nodes, st.outage_nodes,
       st.solves, 1e3 * sum / t.size(), 1e3 * t[t.size() / 2], 1e3 * t[t.size() * 95 / 100],
       1e3 * t.back(), it_sum / st.node_iterations.size(), it_max, st.total_s, st.wall_s,
       1e3 * st.total_s / st.nodes, st.solve_s, st.covariance_s, st.marginalization_s, 1e3 * st.lagged_rows_s / st.nodes, lagged,
       realtime, st.outliers.position_dropped, st.outliers.velocity_dropped, st.reintegrated,
-      st.marginalized);
+      st.marginalized, st.newton_stops, st.not_converged);
   std::printf("  GNSS innovation gate: position %zu, velocity %zu rejected, %zu re-opened\n",
               st.outliers.position_gated, st.outliers.velocity_gated, st.gate_reopened);
   for (const auto& [label, nav] :

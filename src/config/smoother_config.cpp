@@ -14,6 +14,7 @@ const std::vector<SectionKey<S>>& smootherKeys() {
       numberKey<S>("window_function_tolerance", &S::window_function_tolerance, Sign::kPositive),
       wholeKey<S>("window_solve_every", &S::window_solve_every, 1.0),
       flagKey<S>("window_model_stop", &S::window_model_stop),
+      flagKey<S>("window_newton_stop", &S::window_newton_stop),
       numberKey<S>("outage_node_spacing_s", &S::outage_node_spacing_s, Sign::kPositive),
       choiceKey<S>("robust_loss", &S::robust_loss, {"huber", "cauchy", "none"}),
       numberKey<S>("loss_scale", &S::loss_scale, Sign::kPositive),

@@ -281,14 +281,36 @@ std::vector<NodeMatrix> chainCovariances(const ChainInformation& info, bool* ok)
 // W^T = B^T L^-T (whole fixed-size columns: one vectorized axpy per entry of L),
 // row j of W = (row j of B - sum_{i<j} L_ji row i of W) / L_jj. (Per step 66 k -> 49 k
 // instructions against Eigen's blocked triangular solve, callgrind; the same to ~1e-15.)
-NodeMatrix schurStep(const NodeMatrix& D, const NodeMatrix& A, const NodeMatrix& B, bool* ok) {
+//
+// With `vector` (forwardSweep) the same step also eliminates from the gradient: y <- b - B^T A^-1 y
+// for the y of the eliminated node on entry, and adds y^T A^-1 y (its share of the Newton
+// decrement) to `*decrement`; z = L^-1 y, so y^T A^-1 y = z^T z and B^T A^-1 y = W^T z.
+struct GradientStep {
+  const NodeVector& b;  // the next node's gradient
+  NodeVector& y;
+  double& decrement;
+};
+NodeMatrix schurStep(const NodeMatrix& D, const NodeMatrix& A, const NodeMatrix& B, bool* ok,
+                     GradientStep* vector = nullptr) {
   const Eigen::LLT<NodeMatrix> llt(0.5 * (A + A.transpose()));
-  if (llt.info() != Eigen::Success) return D - B.transpose() * inverseOf(A, ok) * B;
+  if (llt.info() != Eigen::Success) {
+    const NodeMatrix A_inv = inverseOf(A, ok);
+    if (vector != nullptr) {
+      vector->decrement += vector->y.dot(A_inv * vector->y);
+      vector->y = vector->b - B.transpose() * (A_inv * vector->y);
+    }
+    return D - B.transpose() * A_inv * B;
+  }
   const NodeMatrix& L = llt.matrixLLT();  // its lower triangle is L
   NodeMatrix Wt = B.transpose();
   for (int j = 0; j < kNodeDim; ++j) {
     for (int i = 0; i < j; ++i) Wt.col(j) -= L(j, i) * Wt.col(i);
     Wt.col(j) /= L(j, j);
+  }
+  if (vector != nullptr) {
+    const NodeVector z = llt.matrixL().solve(vector->y);
+    vector->decrement += z.squaredNorm();
+    vector->y = vector->b - Wt * z;
   }
   const NodeMatrix W = Wt.transpose();  // W^T W over contiguous columns: the cheaper product
   NodeMatrix S = D;
@@ -302,6 +324,31 @@ NodeMatrix lastNodeCovariance(const ChainInformation& info, bool* ok) {
   for (std::size_t k = 1; k < info.diagonal.size(); ++k)
     S = schurStep(info.diagonal[k], S, info.upper[k - 1], ok);
   return inverseOf(S, ok);
+}
+
+ForwardSweep forwardSweep(const ChainInformation& info) {
+  ForwardSweep f;
+  f.S_last = info.diagonal[0];
+  NodeVector y = info.gradient[0];
+  for (std::size_t k = 1; k < info.diagonal.size(); ++k) {
+    GradientStep g{info.gradient[k], y, f.decrement};
+    f.S_last = schurStep(info.diagonal[k], f.S_last, info.upper[k - 1], &f.ok, &g);
+  }
+  // The last node's share: y^T S_last^-1 y (a pseudo-inverse when S_last is not positive definite).
+  const NodeMatrix S_sym = 0.5 * (f.S_last + f.S_last.transpose());
+  const Eigen::LLT<NodeMatrix> llt(S_sym);
+  if (llt.info() == Eigen::Success) {
+    f.decrement += llt.matrixL().solve(y).squaredNorm();
+  } else {
+    bool ok = true;
+    f.decrement += y.dot(inverseOf(f.S_last, &ok) * y);
+  }
+  return f;
+}
+
+NodeMatrix covarianceOf(const ForwardSweep& sweep, bool* ok) {
+  if (ok != nullptr) *ok = sweep.ok;
+  return inverseOf(sweep.S_last, ok);
 }
 
 NodeMatrix firstNodeCovariance(const ChainInformation& info, bool* ok) {

@@ -35,13 +35,49 @@ class ModelAgreementStop final : public ceres::IterationCallback {
   bool rejected_ = false;
 };
 
+// ChainGraph::solve's Newton decrement test. Ceres ends a solve when a step's cost decrease falls
+// below function_tolerance x cost, but it learns that only by computing the step (J^T J and a
+// factorization) and evaluating it, and then discards it: in a window solve from the prediction
+// that is one of the two factorizations of most solves. After every successful step this
+// linearizes the chain at the new values (the linearization the window needs after the solve
+// anyway) and stops when the Gauss-Newton step from there predicts less than that decrease:
+// (1/2) b^T H^-1 b < function_tolerance x cost (Boyd & Vandenberghe, Convex Optimization, 9.5.1:
+// the Newton decrement as the stopping test). Where the model holds (the steps agree with it) the
+// two tests stop at the same values; the state needs update_state_every_iteration.
+class NewtonDecrementStop final : public ceres::IterationCallback {
+ public:
+  NewtonDecrementStop(const ChainGraph& graph, double tolerance, ChainGraph::NewtonCheck& check)
+      : graph_(graph), tolerance_(tolerance), check_(check) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (s.iteration == 0 || !s.step_is_successful) return ceres::SOLVER_CONTINUE;  // values unchanged
+    check_.info = graph_.linearize();
+    check_.sweep = forwardSweep(check_.info);
+    check_.valid = true;
+    check_.stopped = 0.5 * check_.sweep.decrement < tolerance_ * s.cost;
+    return check_.stopped ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const ChainGraph& graph_;
+  double tolerance_;
+  ChainGraph::NewtonCheck& check_;
+};
+
 }  // namespace
 
 ceres::Solver::Summary ChainGraph::solve(int max_iterations, double function_tolerance,
-                                         double model_tolerance) {
+                                         double model_tolerance, NewtonCheck* newton) {
   ceres::Solver::Options o;
   ModelAgreementStop stop(model_tolerance);
   if (model_tolerance > 0.0) o.callbacks.push_back(&stop);
+  NewtonCheck unused;
+  NewtonDecrementStop newton_stop(*this, function_tolerance, newton != nullptr ? *newton : unused);
+  if (newton != nullptr) {
+    newton->valid = false;
+    newton->stopped = false;
+    o.callbacks.push_back(&newton_stop);
+    o.update_state_every_iteration = true;  // the callback linearizes the nodes' values
+  }
   o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   o.max_num_iterations = max_iterations;
   o.function_tolerance = function_tolerance;
@@ -68,6 +104,9 @@ ceres::Solver::Summary ChainGraph::solve(int max_iterations, double function_tol
   // evaluation of the whole problem before the solve. Finite residuals whose cost overflows
   // Ceres reports as usable with an infinite cost: made a FAILURE here.
   ceres::Solve(o, problem_.get(), &summary);
+  // The callback linearized at every successful step, so at the values the solve ends on (steps
+  // rejected after it leave them); a failed solve leaves nothing to reuse.
+  if (newton != nullptr && !summary.IsSolutionUsable()) newton->valid = false;
   if (summary.termination_type == ceres::FAILURE && summary.iterations.empty()) {
     // ("Residual and Jacobian evaluation failed." for a non-finite residual or Jacobian)
     summary.message = "the solve failed at the initial values (Ceres: " + summary.message + ")";
@@ -75,6 +114,7 @@ ceres::Solver::Summary ChainGraph::solve(int max_iterations, double function_tol
   }
   if (summary.IsSolutionUsable() && !(std::isfinite(summary.initial_cost) && std::isfinite(summary.final_cost))) {
     summary.termination_type = ceres::FAILURE;
+    if (newton != nullptr) newton->valid = false;
     summary.message = "the cost is not finite (initial " + std::to_string(summary.initial_cost) + ", final " +
                       std::to_string(summary.final_cost) + ")";
     return summary;
@@ -82,6 +122,7 @@ ceres::Solver::Summary ChainGraph::solve(int max_iterations, double function_tol
   if (const std::string bad = nonFiniteNode(); !bad.empty()) {
     summary.termination_type = ceres::FAILURE;
     summary.message = bad + " after the solve";
+    if (newton != nullptr) newton->valid = false;
   }
   return summary;
 }

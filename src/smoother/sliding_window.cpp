@@ -159,10 +159,12 @@ class Window {
     const auto solve = [&](int max_iterations) {
       const ceres::Solver::Summary s =
           graph_.solve(max_iterations, options_.window_function_tolerance,
-                       options_.window_model_stop ? options_.window_function_tolerance : 0.0);
+                       options_.window_model_stop ? options_.window_function_tolerance : 0.0,
+                       options_.window_newton_stop ? &newton_ : nullptr);
       iterations += static_cast<int>(s.iterations.size());
       ++stats_.solves;
       stats_.not_converged += s.termination_type == ceres::NO_CONVERGENCE ? 1 : 0;
+      stats_.newton_stops += newton_.stopped ? 1 : 0;
       converged_ = s.termination_type != ceres::NO_CONVERGENCE;
       // A failed solve (ChainGraph::solve: also a non-finite state or cost) or a non-finite cost
       // stops the run: its state is never used.
@@ -194,8 +196,16 @@ class Window {
     stats_.iterations += static_cast<std::size_t>(iterations);
     const double t1 = threadCpuSeconds();
     bool ok = true;
-    info_ = graph_.linearize();
-    newest_ = estimateOf(graph_.node(graph_.size() - 1), lastNodeCovariance(info_, &ok));
+    // The last solve's Newton test linearized at its final values (the same numbers as a fresh
+    // linearization): reused.
+    if (newton_.valid) {
+      info_ = std::move(newton_.info);
+      newest_ = estimateOf(graph_.node(graph_.size() - 1), covarianceOf(newton_.sweep, &ok));
+      newton_.valid = false;
+    } else {
+      info_ = graph_.linearize();
+      newest_ = estimateOf(graph_.node(graph_.size() - 1), lastNodeCovariance(info_, &ok));
+    }
     stats_.covariance_failures += ok ? 0 : 1;
     stats_.covariance_s += threadCpuSeconds() - t1;
   }
@@ -255,6 +265,7 @@ class Window {
   // The linearization after the last solve, the nodes that left since eliminated: the first
   // info_.diagonal.size() nodes of the graph.
   ChainInformation info_;
+  ChainGraph::NewtonCheck newton_;  // the last solve's linearization at its final values
   int consecutive_rejections_ = 0;
   std::size_t unsolved_ = 1;  // nodes added since the last solve
   bool converged_ = true;     // the last solve did not stop at the iteration limit

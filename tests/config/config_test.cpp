@@ -404,6 +404,7 @@ TEST(WriteRunConfig, EverySectionKeyRoundTrips) {
   m.window_function_tolerance = 1e-5;
   m.window_solve_every = 3;
   m.window_model_stop = true;
+  m.window_newton_stop = false;
   m.outage_node_spacing_s = 0.5;
   m.robust_loss = "cauchy";
   m.loss_scale = 2.0;
@@ -458,6 +459,7 @@ TEST(WriteRunConfig, EverySectionKeyRoundTrips) {
   EXPECT_EQ(bm.window_function_tolerance, m.window_function_tolerance);
   EXPECT_EQ(bm.window_solve_every, m.window_solve_every);
   EXPECT_EQ(bm.window_model_stop, m.window_model_stop);
+  EXPECT_EQ(bm.window_newton_stop, m.window_newton_stop);
   EXPECT_EQ(bm.outage_node_spacing_s, m.outage_node_spacing_s);
   EXPECT_EQ(bm.robust_loss, m.robust_loss);
   EXPECT_EQ(bm.loss_scale, m.loss_scale);

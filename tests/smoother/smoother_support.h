@@ -10,6 +10,7 @@
 #include "tandem/ekf/filter_run.h"
 #include "tandem/ekf/rts.h"
 #include "tandem/eval/trajectory_error.h"
+#include "tandem/geodesy/earth.h"
 #include "tandem/smoother/options.h"
 
 namespace tandem::testing {
@@ -40,6 +41,18 @@ inline auto collectInto(Trajectory& t) {
     t.nav.push_back(s.nav);
     t.var.push_back(P.diagonal().head<ekf::kNavDim>());
   };
+}
+
+// Max over the rows of the horizontal difference divided by the first run's horizontal sigma.
+inline double maxNormalizedHorizontal(const Trajectory& a, const Trajectory& b) {
+  TANDEM_ASSERT(a.nav.size() == b.nav.size(), "maxNormalizedHorizontal: sizes");
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.nav.size(); ++k) {
+    const Eigen::Vector3d d = geodesy::nedFromLlhExact(a.nav[k].p_llh, b.nav[k].p_llh);
+    const double sigma = std::sqrt(a.var[k][0] + a.var[k][1]);
+    worst = std::max(worst, d.head<2>().norm() / sigma);
+  }
+  return worst;
 }
 
 // The filter (feedback) and its RTS pass, outputs at every IMU epoch; returns the filter's summary.

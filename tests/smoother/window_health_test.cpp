@@ -57,10 +57,20 @@ TEST_F(WindowHealth, ANormalRunHasNoHealthFlags) {
 TEST_F(WindowHealth, SolvesAtTheIterationLimitAreCounted) {
   SmootherOptions so = so_;
   so.window_max_iterations = 1;
+  // Ceres' own test needs a second step to see convergence: every solve stops at the limit.
+  so.window_newton_stop = false;
   const WindowRun r = runOn(sim_, P0_, so);
   EXPECT_TRUE(r.stats.failure.empty()) << r.stats.failure;
   EXPECT_GT(r.stats.not_converged, r.stats.solves / 2);
   EXPECT_LE(r.stats.not_converged, r.stats.solves);
+  // The Newton decrement test sees it after the one step where that step converged: those solves
+  // end converged, the others still at the limit.
+  so.window_newton_stop = true;
+  const WindowRun n = runOn(sim_, P0_, so);
+  EXPECT_TRUE(n.stats.failure.empty()) << n.stats.failure;
+  EXPECT_GT(n.stats.newton_stops, 0u);
+  EXPECT_GT(n.stats.not_converged, 0u);
+  EXPECT_LE(n.stats.not_converged + n.stats.newton_stops, n.stats.solves);
 }
 
 // No prior on the scale factors (variance 1e300) over a 25 s drive that cannot observe them: the

@@ -9,7 +9,6 @@
 #include <cstdio>
 
 #include "smoother_support.h"
-#include "tandem/geodesy/earth.h"
 #include "tandem/smoother/chain_graph.h"
 #include "tandem/smoother/sliding_window.h"
 
@@ -22,18 +21,6 @@ sim::SimOutput drive75() {
   auto r = sim::simulate(s);
   TANDEM_ASSERT(r.ok(), "drive75");
   return std::move(r).value();
-}
-
-// Max over the rows of the horizontal difference divided by the first run's horizontal sigma.
-double maxNormalizedHorizontal(const testing::Trajectory& a, const testing::Trajectory& b) {
-  TANDEM_ASSERT(a.nav.size() == b.nav.size(), "maxNormalizedHorizontal: sizes");
-  double worst = 0.0;
-  for (std::size_t k = 0; k < a.nav.size(); ++k) {
-    const Eigen::Vector3d d = geodesy::nedFromLlhExact(a.nav[k].p_llh, b.nav[k].p_llh);
-    const double sigma = std::sqrt(a.var[k][0] + a.var[k][1]);
-    worst = std::max(worst, d.head<2>().norm() / sigma);
-  }
-  return worst;
 }
 
 TEST(WindowSolveEvery, EverySecondNodeKeepsTheOutputs) {
@@ -53,8 +40,8 @@ TEST(WindowSolveEvery, EverySecondNodeKeepsTheOutputs) {
   ASSERT_EQ(rt1.nav.size(), rt2.nav.size());
   EXPECT_EQ(s1.marginalized, s2.marginalized);  // nodes leave on the same schedule
   EXPECT_LE(s2.solves, s1.solves / 2 + 2);
-  const double lagged = maxNormalizedHorizontal(lag1, lag2);
-  const double causal = maxNormalizedHorizontal(rt1, rt2);
+  const double lagged = testing::maxNormalizedHorizontal(lag1, lag2);
+  const double causal = testing::maxNormalizedHorizontal(rt1, rt2);
   std::printf("solves %zu -> %zu; max horizontal difference / sigma: lagged %.3f, causal %.3f\n",
               s1.solves, s2.solves, lagged, causal);
   // Measured 0.23 (2.2 mm against 9.7 mm, 34 s into the cruise; the same at a tolerance of

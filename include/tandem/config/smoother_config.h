@@ -7,6 +7,7 @@
 //     window_function_tolerance: 1e-6
 //     window_solve_every: 2          # solve once per this many new nodes (the others: the filter's update)
 //     window_model_stop: false       # stop a solve when its step's model error is below the tolerance
+//     window_newton_stop: true       # stop a solve when the next Gauss-Newton step predicts less than the tolerance
 //     outage_node_spacing_s: 1.0     # node spacing while GNSS is missing [s]
 //     robust_loss: huber             # huber | cauchy | none, on every GNSS factor
 //     loss_scale: 3.0                # in sigma of the whitened residual
@@ -34,6 +35,7 @@ struct SmootherConfig {
   double window_function_tolerance = 1e-6;
   int window_solve_every = 2;
   bool window_model_stop = false;
+  bool window_newton_stop = true;
   double outage_node_spacing_s = 1.0;
   std::string robust_loss = "huber";
   double loss_scale = 3.0;

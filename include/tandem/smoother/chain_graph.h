@@ -119,6 +119,16 @@ struct ChainInformation {
   std::vector<bool> backward_ok;
 };
 
+// lastNodeCovariance's forward sweep with the gradient: S_last, the last node's information with
+// the nodes before it eliminated (lastNodeCovariance = S_last^-1, bit for bit), and the Newton
+// decrement b^T H^-1 b of the chain (block LDL^T of H: the sum over k of y_k^T S_k^-1 y_k with
+// y = L^-1 b), twice the cost decrease a Gauss-Newton step from there predicts.
+struct ForwardSweep {
+  factors::NodeMatrix S_last;
+  double decrement = 0.0;
+  bool ok = true;  // every elimination positive definite
+};
+
 class ChainGraph {
  public:
   // `cache_evaluations`: every factor answers a repeated evaluation at the same
@@ -177,8 +187,20 @@ class ChainGraph {
   // cost is not finite, and when the solve leaves a node non-finite.
   // model_tolerance > 0: also stops (USER_SUCCESS) after a successful step whose actual cost
   // decrease the quadratic model predicted to within model_tolerance x cost (chain_graph.cpp).
+  // newton != nullptr: after every successful step the chain is linearized at the new values and
+  // the solve stops (USER_SUCCESS) when the Gauss-Newton step from there predicts a cost decrease
+  // below function_tolerance x cost (the Newton decrement, ForwardSweep), instead of computing
+  // that step (a factorization) to find its decrease below the tolerance, as Ceres' own test
+  // does before it discards the step. `newton` keeps the linearization at the values the solve
+  // ended on (valid), for the caller's covariances.
+  struct NewtonCheck {
+    bool valid = false;    // info and sweep are those at the solve's final values
+    bool stopped = false;  // the test ended the solve
+    ChainInformation info;
+    ForwardSweep sweep;
+  };
   ceres::Solver::Summary solve(int max_iterations, double function_tolerance,
-                               double model_tolerance = 0.0);
+                               double model_tolerance = 0.0, NewtonCheck* newton = nullptr);
   // The sparse Cholesky of solve() (ceres SPARSE_NORMAL_CHOLESKY): SUITE_SPARSE (the batch's)
   // or EIGEN_SPARSE (the window's; used only where this Ceres has it).
   void setSparseLibrary(ceres::SparseLinearAlgebraLibraryType library) { sparse_library_ = library; }
@@ -262,6 +284,8 @@ class ChainGraph {
 // not positive definite (then pseudo-inverses are used).
 std::vector<factors::NodeMatrix> chainCovariances(const ChainInformation& info, bool* ok = nullptr);
 factors::NodeMatrix lastNodeCovariance(const ChainInformation& info, bool* ok = nullptr);
+ForwardSweep forwardSweep(const ChainInformation& info);
+factors::NodeMatrix covarianceOf(const ForwardSweep& sweep, bool* ok = nullptr);  // S_last^-1
 factors::NodeMatrix firstNodeCovariance(const ChainInformation& info, bool* ok = nullptr);
 // The same, its backward sweep kept in `info` (ChainInformation::backward) for the next nodes to
 // leave: bit for bit the one-sweep result.

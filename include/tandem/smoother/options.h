@@ -113,6 +113,11 @@ struct SmootherOptions : ins::MeasurementOptions {
   // outputs on the simulated drives, but not a safe bound on what the next step gains (slow
   // directions): on drive_0708 it moves window_rt, sensitive to the newest node's convergence.
   bool window_model_stop = false;
+  // Window only: end a solve after a successful step when the Gauss-Newton step from there
+  // predicts a cost decrease below window_function_tolerance x cost (its Newton decrement, from
+  // the chain linearization the window takes after each solve anyway; ChainGraph::solve) instead
+  // of computing that step to see it (docs/smoother.md, speed).
+  bool window_newton_stop = true;
   // Window only: its re-integration limits hold for 1 s intervals and widen for shorter ones
   // (preint::ReintegrationThresholds::reference_duration_s; the same second-order error
   // bound). At 4 Hz GNSS the fixed limits re-integrated ~1.1 IMU factors per node, each

@@ -62,6 +62,7 @@ struct WindowStats {
   std::string failure;
   std::size_t covariance_failures = 0;  // marginal covariances not positive definite (pseudo-inverse used)
   std::size_t not_converged = 0;        // solves that stopped at the iteration limit
+  std::size_t newton_stops = 0;         // solves ended by the Newton decrement test (window_newton_stop)
 };
 
 WindowStats runWindow(const imu::ImuLog& log, const std::vector<GnssEpoch>& gnss,
