@@ -4,7 +4,7 @@
 //   smoother:
 //     window_s: 30                   # sliding-window length [s]
 //     window_max_iterations: 6       # Levenberg-Marquardt iterations per window solve
-//     window_function_tolerance: 1e-6
+//     window_function_tolerance: 1e-4  # a window solve ends when its next step would gain less than this x cost
 //     window_solve_every: 2          # solve once per this many new nodes (the others: the filter's update)
 //     window_model_stop: false       # stop a solve when its step's model error is below the tolerance
 //     window_newton_stop: true       # stop a solve when the next Gauss-Newton step predicts less than the tolerance
@@ -32,7 +32,7 @@ namespace tandem::config {
 struct SmootherConfig {
   double window_s = 30.0;
   int window_max_iterations = 6;
-  double window_function_tolerance = 1e-6;
+  double window_function_tolerance = 1e-4;  // SmootherOptions' (options.h)
   int window_solve_every = 2;
   bool window_model_stop = false;
   bool window_newton_stop = true;

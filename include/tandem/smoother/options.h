@@ -99,7 +99,9 @@ struct SmootherOptions : ins::MeasurementOptions {
   // Relative cost change at which a window solve stops. 1e-4 of a cost of
   // ~500 (a 30 s window) is a chi-square change of ~0.1: statistically nothing,
   // and on the simulated drives the outputs equal those at 1e-6 to 4 digits
-  // while the window is 25 % faster (docs/smoother.md, bench_window_profile).
+  // while the window is 25 % faster (docs/smoother.md, bench_window_profile); on
+  // drive_0708 1e-4 / 1e-6 / 1e-8 give window 1.100 / 1.101 / 1.101 m and window_rt
+  // 16.554 / 16.570 / 16.554 m (40:30:90). The run config's default too (config/smoother_config.h).
   double window_function_tolerance = 1e-4;
   // Window only: solve once per this many new nodes. A node not solved keeps the filter's
   // update of its prediction by its GNSS factors (ChainGraph::updateNewest), its causal output
