@@ -186,7 +186,7 @@ class ChainGraph {
   // node is not finite, when the initial evaluation fails (a non-finite residual), when the
   // cost is not finite, and when the solve leaves a node non-finite.
   // model_tolerance > 0: also stops (USER_SUCCESS) after a successful step whose actual cost
-  // decrease the quadratic model predicted to within model_tolerance x cost (chain_graph.cpp).
+  // decrease the quadratic model predicted to within model_tolerance x cost (chain_solve.cpp).
   // newton != nullptr: after every successful step the chain is linearized at the new values and
   // the solve stops (USER_SUCCESS) when the Gauss-Newton step from there predicts a cost decrease
   // below function_tolerance x cost (the Newton decrement, ForwardSweep), instead of computing
