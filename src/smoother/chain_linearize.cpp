@@ -318,14 +318,6 @@ NodeMatrix schurStep(const NodeMatrix& D, const NodeMatrix& A, const NodeMatrix&
   return 0.5 * (S + S.transpose());
 }
 
-NodeMatrix lastNodeCovariance(const ChainInformation& info, bool* ok) {
-  if (ok != nullptr) *ok = true;
-  NodeMatrix S = info.diagonal[0];
-  for (std::size_t k = 1; k < info.diagonal.size(); ++k)
-    S = schurStep(info.diagonal[k], S, info.upper[k - 1], ok);
-  return inverseOf(S, ok);
-}
-
 ForwardSweep forwardSweep(const ChainInformation& info) {
   ForwardSweep f;
   f.S_last = info.diagonal[0];
@@ -349,6 +341,10 @@ ForwardSweep forwardSweep(const ChainInformation& info) {
 NodeMatrix covarianceOf(const ForwardSweep& sweep, bool* ok) {
   if (ok != nullptr) *ok = sweep.ok;
   return inverseOf(sweep.S_last, ok);
+}
+
+NodeMatrix lastNodeCovariance(const ChainInformation& info, bool* ok) {
+  return covarianceOf(forwardSweep(info), ok);
 }
 
 NodeMatrix firstNodeCovariance(const ChainInformation& info, bool* ok) {

@@ -2,6 +2,7 @@
 #include "tandem/smoother/chain_graph.h"
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 namespace tandem::smoother {
@@ -70,12 +71,11 @@ ceres::Solver::Summary ChainGraph::solve(int max_iterations, double function_tol
   ceres::Solver::Options o;
   ModelAgreementStop stop(model_tolerance);
   if (model_tolerance > 0.0) o.callbacks.push_back(&stop);
-  NewtonCheck unused;
-  NewtonDecrementStop newton_stop(*this, function_tolerance, newton != nullptr ? *newton : unused);
+  std::optional<NewtonDecrementStop> newton_stop;
   if (newton != nullptr) {
     newton->valid = false;
     newton->stopped = false;
-    o.callbacks.push_back(&newton_stop);
+    o.callbacks.push_back(&newton_stop.emplace(*this, function_tolerance, *newton));
     o.update_state_every_iteration = true;  // the callback linearizes the nodes' values
   }
   o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;

@@ -55,10 +55,14 @@ TEST(ForwardSweep, DecrementIsTheDenseNewtonDecrement) {
     const ForwardSweep f = forwardSweep(info);
     EXPECT_TRUE(f.ok);
     EXPECT_NEAR(f.decrement, dense, 1e-10 * dense) << n << " nodes";
-    // Its covariance is lastNodeCovariance's, bit for bit.
+    // Its covariance is lastNodeCovariance's, bit for bit, and the last marginal of the
+    // forward/backward recursion (chainCovariances).
     bool ok_sweep = true, ok_last = true;
-    EXPECT_TRUE(covarianceOf(f, &ok_sweep) == lastNodeCovariance(info, &ok_last)) << n << " nodes";
+    const NodeMatrix cov = covarianceOf(f, &ok_sweep);
+    EXPECT_TRUE(cov == lastNodeCovariance(info, &ok_last)) << n << " nodes";
     EXPECT_EQ(ok_sweep, ok_last);
+    const NodeMatrix recursion = chainCovariances(info).back();
+    EXPECT_LT((cov - recursion).norm(), 1e-12 * recursion.norm()) << n << " nodes";
   }
 }
 

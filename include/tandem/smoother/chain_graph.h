@@ -119,8 +119,8 @@ struct ChainInformation {
   std::vector<bool> backward_ok;
 };
 
-// lastNodeCovariance's forward sweep with the gradient: S_last, the last node's information with
-// the nodes before it eliminated (lastNodeCovariance = S_last^-1, bit for bit), and the Newton
+// The forward sweep with the gradient: S_last, the last node's information with the nodes before
+// it eliminated (lastNodeCovariance = covarianceOf = S_last^-1), and the Newton
 // decrement b^T H^-1 b of the chain (block LDL^T of H: the sum over k of y_k^T S_k^-1 y_k with
 // y = L^-1 b), twice the cost decrease a Gauss-Newton step from there predicts.
 struct ForwardSweep {
