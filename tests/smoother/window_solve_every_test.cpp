@@ -23,32 +23,44 @@ sim::SimOutput drive75() {
   return std::move(r).value();
 }
 
-TEST(WindowSolveEvery, EverySecondNodeKeepsTheOutputs) {
+// Solving once per `every` nodes against a solve at every node: the same nodes leave on the same
+// schedule, the solves fall to ~1/every, and the outputs move by a fraction of their sigma.
+void expectOutputsKept(int every, double max_lagged, double max_causal) {
   const sim::SimOutput sim = drive75();
   SmootherOptions so = testing::smootherOptionsFor(imu::ImuGrade::kAutomotive, true);
-  testing::Trajectory lag1, rt1, lag2, rt2;
+  testing::Trajectory lag1, rt1, lagN, rtN;
   so.window_solve_every = 1;
   const WindowStats s1 = runWindow(sim.imu_measured, sim.gnss, testing::driveStart(sim),
                                    testing::initialCovariance(so.noise), so, testing::collectInto(lag1),
                                    testing::collectInto(rt1));
-  so.window_solve_every = 2;
-  const WindowStats s2 = runWindow(sim.imu_measured, sim.gnss, testing::driveStart(sim),
-                                   testing::initialCovariance(so.noise), so, testing::collectInto(lag2),
-                                   testing::collectInto(rt2));
-  ASSERT_TRUE(s1.failure.empty() && s2.failure.empty()) << s1.failure << s2.failure;
-  ASSERT_EQ(lag1.nav.size(), lag2.nav.size());
-  ASSERT_EQ(rt1.nav.size(), rt2.nav.size());
-  EXPECT_EQ(s1.marginalized, s2.marginalized);  // nodes leave on the same schedule
-  EXPECT_LE(s2.solves, s1.solves / 2 + 2);
-  const double lagged = testing::maxNormalizedHorizontal(lag1, lag2);
-  const double causal = testing::maxNormalizedHorizontal(rt1, rt2);
-  std::printf("solves %zu -> %zu; max horizontal difference / sigma: lagged %.3f, causal %.3f\n",
-              s1.solves, s2.solves, lagged, causal);
+  so.window_solve_every = every;
+  const WindowStats sN = runWindow(sim.imu_measured, sim.gnss, testing::driveStart(sim),
+                                   testing::initialCovariance(so.noise), so, testing::collectInto(lagN),
+                                   testing::collectInto(rtN));
+  ASSERT_TRUE(s1.failure.empty() && sN.failure.empty()) << s1.failure << sN.failure;
+  ASSERT_EQ(lag1.nav.size(), lagN.nav.size());
+  ASSERT_EQ(rt1.nav.size(), rtN.nav.size());
+  EXPECT_EQ(s1.marginalized, sN.marginalized);  // nodes leave on the same schedule
+  EXPECT_LE(sN.solves, s1.solves / static_cast<std::size_t>(every) + 2);
+  const double lagged = testing::maxNormalizedHorizontal(lag1, lagN);
+  const double causal = testing::maxNormalizedHorizontal(rt1, rtN);
+  std::printf("every %d: solves %zu -> %zu; max horizontal difference / sigma: lagged %.3f, causal %.3f\n",
+              every, s1.solves, sN.solves, lagged, causal);
+  EXPECT_LT(lagged, max_lagged);
+  EXPECT_LT(causal, max_causal);
+}
+
+TEST(WindowSolveEvery, EverySecondNodeKeepsTheOutputs) {
   // Measured 0.23 (2.2 mm against 9.7 mm, 34 s into the cruise; the same at a tolerance of
   // 1e-8, so not the solves' convergence: a node leaving between two solves is written and
   // marginalized without the newest node's information) and 0.06.
-  EXPECT_LT(lagged, 0.3);
-  EXPECT_LT(causal, 0.2);
+  expectOutputsKept(2, 0.3, 0.2);
+}
+
+TEST(WindowSolveEvery, TheDefaultKeepsTheOutputs) {
+  ASSERT_EQ(SmootherOptions{}.window_solve_every, 4);  // the default this measures
+  // Measured 0.27 and 0.11 (20 solves instead of 76).
+  expectOutputsKept(4, 0.3, 0.2);
 }
 
 TEST(WindowSolveEvery, EliminatingTheFirstNodeKeepsTheOtherMarginals) {

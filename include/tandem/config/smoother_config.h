@@ -5,7 +5,7 @@
 //     window_s: 30                   # sliding-window length [s]
 //     window_max_iterations: 6       # Levenberg-Marquardt iterations per window solve
 //     window_function_tolerance: 1e-4  # a window solve ends when its next step would gain less than this x cost
-//     window_solve_every: 2          # solve once per this many new nodes (the others: the filter's update)
+//     window_solve_every: 4          # solve once per this many new nodes (the others: the filter's update)
 //     window_model_stop: false       # stop a solve when its step's model error is below the tolerance
 //     window_newton_stop: true       # stop a solve when the next Gauss-Newton step predicts less than the tolerance
 //     outage_node_spacing_s: 1.0     # node spacing while GNSS is missing [s]
@@ -33,7 +33,7 @@ struct SmootherConfig {
   double window_s = 30.0;
   int window_max_iterations = 6;
   double window_function_tolerance = 1e-4;  // SmootherOptions' (options.h)
-  int window_solve_every = 2;
+  int window_solve_every = 4;
   bool window_model_stop = false;
   bool window_newton_stop = true;
   double outage_node_spacing_s = 1.0;

@@ -105,10 +105,13 @@ struct SmootherOptions : ins::MeasurementOptions {
   double window_function_tolerance = 1e-4;
   // Window only: solve once per this many new nodes. A node not solved keeps the filter's
   // update of its prediction by its GNSS factors (ChainGraph::updateNewest), its causal output
-  // and initial value until the next solve; nodes leave the window on time all the same. At 2 the
-  // outputs of the simulated drives and of drive_0708 (lagged) are unchanged to ~1 %
-  // (docs/smoother.md, speed), at half the solves.
-  int window_solve_every = 2;
+  // and initial value until the next solve; nodes leave the window on time all the same. Since
+  // the solves start as Gauss-Newton and end by the Newton decrement test (one step for most), 4
+  // leaves the outputs of the simulated drives (four grades) unchanged to the printed mm and those of
+  // drive_0708 within 0.1 %, at a quarter of the solves of 1 (2 until 2026-12-24; docs/smoother.md,
+  // speed). Nodes whose only measurement is an NHC or ZUPT/ZARU, the first after a gap and those
+  // after a solve at the iteration limit are solved all the same (sliding_window.cpp, newestMayWait).
+  int window_solve_every = 4;
   // Window only: stop a solve after a successful step whose cost decrease the quadratic model
   // predicted to within window_function_tolerance x cost (ChainGraph::solve) instead of computing
   // one more step to see its decrease below the tolerance. -20 % solver cost and the same
